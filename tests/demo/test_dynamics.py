@@ -53,10 +53,13 @@ def share(model: StageModel, modes: ModeSet, dofs: list[str]) -> np.ndarray:
 
 
 def two_dof_crane(model: StageModel, st: StaticSolution, side: str, *,
-                  suspension_arm: float | None = None) -> tuple[float, float]:
+                  suspension_arm: float | None = None,
+                  suspension_length: float | None = None) -> tuple[float, float]:
     """Thesis eq. 6.4 (2-DoF crane: topsides heave z, boom pitch θ) on the model's geometry:
     arms about the pin of the hoist (a) and suspension (b) lines, k_fall = hoist in series
-    with the grommets' vertical stiffness, J about the hinge, M the crane's share."""
+    with the grommets' vertical stiffness, J about the hinge, M the crane's share.
+    ``suspension_arm``/``suspension_length`` [m] replace the suspension's b and length
+    (its stiffness scales as 1/length)."""
     boom = model.body(f"{side}_boom")
     hinge, pin = boom.point("hinge"), boom.rotation[:, 1]
     hoist = connector_geometry(model, model.connector(f"{side}_hoist"))
@@ -68,6 +71,8 @@ def two_dof_crane(model: StageModel, st: StaticSolution, side: str, *,
         model, model.connector(f"{side}_grommet_{i}")).e[2] ** 2 for i in (1, 2))
     k_fall = 1.0 / (1.0 / st.axial_stiffness[hoist.name] + 1.0 / k_grommets)
     k_susp = st.axial_stiffness[susp.name]
+    if suspension_length is not None:
+        k_susp *= susp.distance / suspension_length
     j = boom.inertia_local()[1, 1] + boom.mass * float(np.sum((boom.cog - hinge) ** 2))
     m = st.tensions[hoist.name] / model.gravity - model.body(f"{side}_block").mass
     cmg = math.hypot(*(boom.cog - hinge)[:2]) * boom.mass * model.gravity
@@ -78,16 +83,39 @@ def two_dof_crane(model: StageModel, st: StaticSolution, side: str, *,
     return math.sqrt((-qb - root) / (2 * qa)), math.sqrt((-qb + root) / (2 * qa))
 
 
+def test_demo_suspension_has_the_arm_and_length_of_tables_6_1_and_6_3(
+        models: dict[str, StageModel]) -> None:
+    """The demo's A-frame tops give each boom suspension Table 6.3's length (72.4 m) and
+    Table 6.1's arm about the boom pin (44.3 m), in the boom's vertical plane, behind the
+    pin; the boom's own points stay Table 3.2's."""
+    m = models["free-hanging"]
+    for side in ("sb", "ps"):
+        boom = m.body(f"{side}_boom")
+        hinge, pin = boom.point("hinge"), boom.rotation[:, 1]
+        susp = connector_geometry(m, m.connector(f"{side}_suspension"))
+        assert susp.distance == pytest.approx(72.4, abs=1e-9)
+        # The pin axis is Table 3.2's rotation (160°), the boom's plane the points' (20.0°
+        # off x): they agree to ~5e-5 rad, i.e. 2 mm at the A-frame.
+        assert abs(np.cross(susp.point_b - hinge, susp.e) @ pin) == pytest.approx(44.3, abs=1e-5)
+        np.testing.assert_allclose(susp.point_b, tl.BOOM_POINTS[side]["suspension"])
+        fall = boom.point("main_fall") - hinge
+        to_top = susp.point_a - hinge
+        assert abs(to_top @ pin) < 5e-3                    # in the boom's vertical plane
+        assert to_top[:2] @ fall[:2] < 0.0                 # behind the pin
+        assert susp.point_a[2] > hinge[2]
+
+
 def test_free_hanging_rigging_modes_against_the_2dof_model_and_the_thesis(
         models: dict[str, StageModel], statics: dict[str, StaticSolution],
         modes: dict[str, ModeSet], ref: dict[str, Any]) -> None:
     """The topsides' vertical rigging modes (heave with the SB or PS crane leading) and the
-    boom pitch modes agree with eq. 6.4 on the demo geometry to 3 %.
-
-    Against the thesis (§6.2.2: topsides heave ≈ 4.2, boom pitch ≈ 9.7 rad/s at 70 GPa)
-    they are 24 % and 23 % higher. The cause is the boom suspension's arm about the pin:
-    75.5 m from the PoIs of Tables 3.1–3.2, 44.3 m in Table 6.1. With 44.3 m the same
-    2-DoF model gives 3.8–4.1 and 9.8–9.9 rad/s, the thesis' values to 10 %.
+    boom pitch modes agree with eq. 6.4 on the demo geometry to 5 % (eq. 6.4 hangs each
+    crane's static share; in the model the topsides' roll couples the cranes), and with the thesis'
+    Liftdyn model (§6.2.2: topsides heave ≈ 4.2, boom pitch ≈ 9.7 rad/s at 70 GPa) to 13 %
+    and 3 %. The topsides modes sit between the thesis' full model (4.2) and its 2-DoF
+    cross-check (3.42 rad/s at 70 GPa): the demo's are full-model modes on the 2-DoF
+    geometry (Table 6.1's arm). With Tables 3.1-3.2's suspension (arm 75.5 m, 62.1 m long)
+    the same 2-DoF model gives 5.3-5.7 and 11.9-12.1 rad/s, 25 % above the thesis.
     """
     m, st, ms = models["free-hanging"], statics["free-hanging"], modes["free-hanging"]
     vertical = share(m, ms, ["topsides.heave", "topsides.roll"])
@@ -96,16 +124,16 @@ def test_free_hanging_rigging_modes_against_the_2dof_model_and_the_thesis(
     assert rigging.size == 2 and boom_pitch.size == 2
     model_low = sorted(two_dof_crane(m, st, side)[0] for side in ("sb", "ps"))
     model_high = sorted(two_dof_crane(m, st, side)[1] for side in ("sb", "ps"))
-    np.testing.assert_allclose(ms.omega[rigging], model_low, rtol=0.03)
-    np.testing.assert_allclose(ms.omega[boom_pitch], model_high, rtol=0.03)
+    np.testing.assert_allclose(ms.omega[rigging], model_low, rtol=0.05)
+    np.testing.assert_allclose(ms.omega[boom_pitch], model_high, rtol=0.05)
     thesis = ref["section_6_2_2"]
     heave, pitch = thesis["topsides_heave_rad_s"], thesis["boom_pitch_rad_s"]
-    assert 1.0 < ms.omega[rigging[0]] / heave < 1.4
-    assert 1.0 < ms.omega[boom_pitch[0]] / pitch < 1.4
+    np.testing.assert_allclose(ms.omega[rigging], heave, rtol=0.13)
+    np.testing.assert_allclose(ms.omega[boom_pitch], pitch, rtol=0.03)
     for side in ("sb", "ps"):
-        low, high = two_dof_crane(m, st, side, suspension_arm=44.3)
-        assert low == pytest.approx(heave, rel=0.11)
-        assert high == pytest.approx(pitch, rel=0.03)
+        low, high = two_dof_crane(m, st, side, suspension_arm=75.5,
+                                  suspension_length=62.1)
+        assert 1.2 < low / heave < 1.4 and 1.2 < high / pitch < 1.3
 
 
 def test_free_floating_block_pendulum(models: dict[str, StageModel],

@@ -93,8 +93,9 @@ def test_weather_windows_of_the_demo_forecast(
         shipped: dict[str, Any], models: dict[str, StageModel],
         hydro: dict[str, HydroDatabase]) -> None:
     """End to end: RAOs of the four stages, the demo forecast's directional spectra, the
-    DNV α, go/no-go per start. The operation (8 h + 4 h contingency) is feasible only in
-    the forecast's calm spell (Hs <= 0.8 m from day 3.75) and lift-off governs there."""
+    DNV α, go/no-go per start. The stages with the barge alongside govern: a start is go
+    only if they fall in the forecast's calm spell (Hs below 0.85 m from day 3.6), while
+    free-hanging and set-down use under 70 % of their limits."""
     op = _core_operation(shipped)
     assert op.t_pop_h == 8.0 and op.t_r_h == 12.0
     forecast = read_forecast_json(DATA / "forecasts" / "demo.json")
@@ -108,13 +109,16 @@ def test_weather_windows_of_the_demo_forecast(
     go = np.flatnonzero(result.go)
     assert go.size >= 3
     hours = result.start_h
-    for k in go:  # every step the operation is exposed to is calm
-        exposed = (hours >= hours[k] - 1e-9) & (hours <= hours[k] + op.t_r_h + 1e-9)
-        assert hs[exposed].max() <= 0.8
+    barge_alongside = sum(st.duration_h + st.contingency_h for st in op.stages[:2])
+    for k in go:  # the stages with the barge alongside see only the calm spell
+        exposed = (hours >= hours[k] - 1e-9) & (hours <= hours[k] + barge_alongside + 1e-9)
+        assert hs[exposed].max() <= 0.85
     assert not np.any(result.go & (hs > 1.0))
+    for k in go:
+        use = {s["stage"]: s["max_utilisation"] for s in result.report(int(k))["stages"]}
+        assert max(use, key=use.__getitem__) in ("free-floating", "lift-off")
+        assert use["free-hanging"] < 0.7 and use["set-down"] < 0.7
     report = result.report(int(go[0]))
-    worst = max(report["stages"], key=lambda s: s["max_utilisation"])
-    assert worst["stage"] == "lift-off"
     # the set-down heading honours the jacket's heading range
     fh = report["stages"][2]
     assert 165.0 <= fh["heading_deg"] <= 255.0

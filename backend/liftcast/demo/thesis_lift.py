@@ -84,7 +84,7 @@ SSCV_RADII = (38.0, 59.0, 65.0)                  # [m] Table 3.1, about the LCS 
 SSCV_HYDRO_ORIGIN = (72.53, 0.0, 0.0)            # [m] Table 3.1 hydrodynamic origin
 SSCV_POINTS = {                                  # [m] Table 3.1 PoIs 1-4
     "sb_hinge": (2.21, -25.62, 47.28),
-    "sb_aframe": (28.20, -35.08, 118.61),
+    "sb_aframe": (28.20, -35.08, 118.61),        # not used: see DEMO_SSCV_POINTS
     "ps_hinge": (2.21, 25.62, 47.28),
     "ps_aframe": (28.20, 35.08, 118.61),
 }
@@ -131,6 +131,12 @@ DAMPING_FRACTION = 0.015                         # [-] §3.3.3: Liftdyn default,
 SUSPENSION_ROPE = (61.7e-3, 56)                  # [m], parts: Table 3.6 boom suspension
 HOIST_ROPE = (61.7e-3, 80)                       # [m], parts: Table 3.6 main hoist
 GROMMET_ROPE = {"sb": (0.299, 4), "ps": (0.231, 4)}   # [m], parts: Table 3.6 grommets
+
+#: [m] the boom suspension's arm about the boom pin (Table 6.1, "b") and its length
+#: (Table 6.3). Tables 3.1-3.2's PoIs give 75.5 m and 62.1 m instead; see
+#: :func:`_demo_aframe` for which the demo follows and why.
+SUSPENSION_ARM = 44.3
+SUSPENSION_LENGTH = 72.4
 
 # -- motion sensors (Table 4.2, local axes of the body) --------------------------------------
 S1_LOCAL = (0.0, -20.88, -15.29)                 # [m] w.r.t. the topsides CoG
@@ -250,6 +256,38 @@ def _demo_rigging_plan() -> tuple[dict[str, tuple[float, float]], dict[str, tupl
 DEMO_BLOCK_XY, DEMO_LIFT_POINTS_XY, DEMO_TOPSIDES_XY = _demo_rigging_plan()
 
 
+def _demo_aframe(side: str) -> tuple[float, float, float]:
+    """A-frame top of one crane [m, global]: the SSCV end of its boom suspension.
+
+    The thesis gives the suspension twice, and the two disagree: Tables 3.1-3.2's points
+    (A-frame top to boom suspension point) make a line 62.1 m long acting at 75.5 m from
+    the boom pin; Table 6.1 takes an arm of 44.3 m and Table 6.3 a length of 72.4 m. The
+    arm sets the boom's pitch stiffness (``b² k_susp``, eq. 6.1) and so the free-hanging
+    rigging modes: with Tables 3.1-3.2 they come out at 5.2 and 11.9 rad/s, with Tables
+    6.1/6.3 at 3.7-3.9 and 9.5-9.8 rad/s against the ≈ 4.2 and ≈ 9.7 rad/s the thesis
+    reports from its Liftdyn model (§6.2.2). Two tables and the model's reported modes
+    outvote one set of points, so the demo keeps the boom's suspension point (Table 3.2)
+    and places the A-frame top where the line has Table 6.3's length and Table 6.1's arm:
+    in the boom's vertical plane, behind the pin. It lands 33 m lower than Table 3.1's.
+    """
+    hinge = np.asarray(BOOM_POINTS[side]["hinge"], dtype=float)
+    r = np.asarray(BOOM_POINTS[side]["suspension"], dtype=float) - hinge
+    horizontal = np.array([r[0], r[1], 0.0]) / math.hypot(r[0], r[1])
+    along, up = float(r @ horizontal), float(r[2])      # the point in the boom's plane
+    # The line leaves the suspension point turned by γ off the direction to the pin,
+    # arm = |r| sin γ; turning towards the horizontal puts the A-frame behind the pin.
+    gamma = math.asin(SUSPENSION_ARM / math.hypot(along, up))
+    phi = math.atan2(-up, -along) - gamma
+    top = hinge + (along + SUSPENSION_LENGTH * math.cos(phi)) * horizontal
+    top[2] += up + SUSPENSION_LENGTH * math.sin(phi)
+    return float(top[0]), float(top[1]), float(top[2])
+
+
+#: [m] SSCV points of the demo: Table 3.1's with the A-frame tops of :func:`_demo_aframe`.
+DEMO_SSCV_POINTS = {**SSCV_POINTS, "sb_aframe": _demo_aframe("sb"),
+                    "ps_aframe": _demo_aframe("ps")}
+
+
 def _t(tonnes: float) -> float:
     return tonnes * TONNE
 
@@ -270,7 +308,7 @@ def _viscous_damping() -> FloatArray:
 
 def _sscv(stage: str, hydro: str) -> RigidBody:
     tab = STAGE_TABLES[stage]
-    pts = {k: _vec(v) for k, v in SSCV_POINTS.items()}
+    pts = {k: _vec(v) for k, v in DEMO_SSCV_POINTS.items()}
     # S4 is a fixed place on the hull (under the bridge). Table 4.2 gives it from "the
     # Thialf CoG", which moves between stages; the demo takes Table B.1's.
     pts["s4"] = _vec(STAGE_TABLES["free-floating"].sscv_cog) + _vec(S4_LOCAL)
