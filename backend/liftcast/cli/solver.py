@@ -80,9 +80,14 @@ def load_hydro(path: Path) -> Any:
     raise CliInputError(f"--hydro: unsupported file type {path.name!r} (use .nc or .npz)")
 
 
-def load_motion(path: Path) -> Any:
-    """A DisplacementRAO from ``.csv`` (Liftcast RAO CSV), ``.yml`` (OrcaFlex) or ``.json``."""
+def load_motion(path: Path, *, wamit_ulen: float = 1.0) -> Any:
+    """A DisplacementRAO from ``.csv`` (Liftcast RAO CSV), ``.yml`` (OrcaFlex), ``.json``
+    or ``.4`` (WAMIT motions, non-dimensionalised with ``wamit_ulen`` [m])."""
     suffix = path.suffix.lower()
+    if suffix == ".4":
+        from liftcast.io.wamit import read_wamit_4
+
+        return read_wamit_4(path, ulen=wamit_ulen)
     if suffix == ".csv":
         from liftcast.io.rao_csv import read_rao_csv
 
@@ -95,15 +100,20 @@ def load_motion(path: Path) -> Any:
         from liftcast.io.model_json import rao_from_table
 
         return rao_from_table(json.loads(path.read_text(encoding="utf-8")), path.name)
-    raise CliInputError(f"--motion: unsupported file type {path.name!r} (use .csv, .yml, .json)")
+    raise CliInputError(
+        f"--motion: unsupported file type {path.name!r} (use .csv, .yml, .json, .4)")
 
 
-def _inputs(model_path: Path, hydro: list[str], motion: list[str]) -> tuple[Any, dict, dict]:
+def _inputs(model_path: Path, hydro: list[str], motion: list[str], *,
+            wamit_ulen: float = 1.0) -> tuple[Any, dict, dict]:
     from liftcast.io.model_json import read_model_json
 
+    if not wamit_ulen > 0:
+        raise CliInputError(f"--wamit-ulen: must be > 0 m, got {wamit_ulen!r}")
     model = read_model_json(model_path)
     dbs = {name: load_hydro(p) for name, p in _pairs(hydro, "--hydro").items()}
-    raos = {name: load_motion(p) for name, p in _pairs(motion, "--motion").items()}
+    raos = {name: load_motion(p, wamit_ulen=wamit_ulen)
+            for name, p in _pairs(motion, "--motion").items()}
     return model, dbs, raos
 
 
@@ -111,7 +121,8 @@ _ModelArg = Annotated[Path, typer.Argument(help="Stage model JSON file.", exists
 _HydroOpt = Annotated[list[str], typer.Option(
     "--hydro", help="Hydrodynamic database NAME=FILE (.nc Capytaine, .npz); repeatable.")]
 _MotionOpt = Annotated[list[str], typer.Option(
-    "--motion", help="Motion RAO of a prescribed body NAME=FILE (.csv, .yml, .json).")]
+    "--motion", help="Motion RAO of a prescribed body NAME=FILE (.csv Liftcast RAO CSV, "
+    ".yml OrcaFlex vessel type, .json, .4 WAMIT motions); repeatable.")]
 
 
 def rao(
@@ -125,6 +136,8 @@ def rao(
     beta_deg: Annotated[str | None, typer.Option(
         "--beta-deg", help="Wave directions [deg], travelling-to, counter-clockwise from "
         "the bow (180 = head seas).")] = None,
+    wamit_ulen: Annotated[float, typer.Option(
+        "--wamit-ulen", help="WAMIT ULEN [m] of .4 motion files (rotations are ξ̄/ULEN).")] = 1.0,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
 ) -> None:
     """Complex RAOs of a stage model: amplitude and phase (deg, lead on the crest at the
@@ -134,7 +147,7 @@ def rao(
     try:
         w = None if omega is None else parse_values(omega, "--omega")
         b = None if beta_deg is None else np.deg2rad(parse_values(beta_deg, "--beta-deg"))
-        model, dbs, raos = _inputs(model_path, hydro, motion)
+        model, dbs, raos = _inputs(model_path, hydro, motion, wamit_ulen=wamit_ulen)
         result = solve_rao(model, dbs, omega=w, beta=b, motions=raos,
                            responses=response or None)
     except (ValueError, OSError, KeyError) as exc:

@@ -1,4 +1,4 @@
-"""WAMIT numeric output files: ``.1``, ``.2``/``.3``, ``.3fk``/``.3sc`` and ``.hst``.
+"""WAMIT numeric output files: ``.1``, ``.2``/``.3``, ``.3fk``/``.3sc``, ``.4`` and ``.hst``.
 
 Specification followed: the WAMIT User Manual, version 7 (numeric output files, chapter
 4 of v7.0 and chapter 5 from v7.2; definitions of the quantities in chapter 3; zero and
@@ -10,13 +10,16 @@ infinite periods in section 3.9). One line per value, whitespace separated:
 - ``.2`` (Haskind) and ``.3`` (diffraction): ``PER BETA I Mod Pha Re Im``, BETA the wave
   heading [deg] (propagation direction, counter-clockwise from x), phase [deg];
   ``.3fk`` and ``.3sc`` hold the Froude-Krylov and scattering parts in the same layout.
+- ``.4`` (motions): ``PER BETA I Mod Pha Re Im`` as ``.3``; the body's displacement
+  RAOs about its body-coordinate origin.
 - ``.hst``: ``I J C̄(I,J)``.
 - Modes are numbered ``1 .. 6N`` for N bodies (surge, sway, heave, roll, pitch, yaw of
   each body about its body-coordinate origin, axes parallel to the global ones).
 
 Non-dimensionalisation (ρ, g, ULEN = L, unit wave amplitude), with ``r`` the number of
 rotational indices among I, J: ``A = ρ L^(3+r) Ā``, ``B = ρ ω L^(3+r) B̄``,
-``X = ρ g L^(2+r) X̄`` and ``C = ρ g L^(2+r) C̄``. The first column is the period [s]
+``X = ρ g L^(2+r) X̄`` and ``C = ρ g L^(2+r) C̄``; motions ``ξ = ξ̄ / L^r`` (per metre of
+wave amplitude, r = 1 for rotations). The first column is the period [s]
 unless the run set IPEROUT: 2 = ω [rad/s], 3 = ω²L/g, 4 = finite-depth kL (pass
 ``iperout``); the special values -1 and 0 keep their meaning in every case.
 
@@ -48,7 +51,8 @@ import numpy.typing as npt
 from liftcast.core.constants import RHO_SEAWATER, G
 from liftcast.core.conventions import wavenumber
 from liftcast.core.hydro import HydroDatabase, HydroDataError
-from liftcast.core.hydro_checks import CheckMode, apply_checks, check_hydro_database
+from liftcast.core.hydro_checks import CheckMode, apply_checks, check_hydro_database, check_rao
+from liftcast.core.rao import DisplacementRAO
 
 LOG = logging.getLogger(__name__)
 
@@ -57,7 +61,7 @@ ComplexArray = npt.NDArray[np.complex128]
 PathLike = str | Path
 
 #: Suffixes of the files a WAMIT run writes that this module reads.
-SUFFIXES = (".1", ".2", ".3", ".3fk", ".3sc", ".hst")
+SUFFIXES = (".1", ".2", ".3", ".3fk", ".3sc", ".4", ".hst")
 _IPEROUT = {
     1: "period [s]",
     2: "angular frequency [rad/s]",
@@ -642,7 +646,26 @@ def read_wamit(
 
 
 def _fmt(x: float, precision: int) -> str:
-    return f"{x:{precision + 8}.{precision}E}"
+    # Below 1e-99 Python prints a 3-digit exponent that fills the column and runs into
+    # its neighbour; such values are zero at any print precision.
+    return f"{x if abs(x) >= 1e-99 else 0.0:{precision + 8}.{precision}E}"
+
+
+def _complex_lines(per: FloatArray, order: npt.NDArray[np.intp], beta_deg: FloatArray,
+                   x_bar: ComplexArray, precision: int) -> list[str]:
+    """Lines ``PER BETA I Mod Pha Re Im`` of a ``.2/.3/.4`` file, frequencies in ``order``."""
+    lines = []
+    for k in order:
+        for m, b in enumerate(beta_deg):
+            for i in range(x_bar.shape[2]):
+                x = complex(x_bar[k, m, i])
+                pha = math.degrees(math.atan2(x.imag, x.real))
+                lines.append(
+                    f"{_fmt(per[k], precision)}{_fmt(b, precision)}{i + 1:6d}"
+                    f"{_fmt(abs(x), precision)}{_fmt(pha, precision)}"
+                    f"{_fmt(x.real, precision)}{_fmt(x.imag, precision)}"
+                )
+    return lines
 
 
 def write_wamit(
@@ -702,18 +725,7 @@ def write_wamit(
     ):
         if values is None:
             continue
-        x_bar = values / s_exc
-        lines = []
-        for k in order:
-            for m, b in enumerate(beta_deg):
-                for i in range(n):
-                    x = complex(x_bar[k, m, i])
-                    pha = math.degrees(math.atan2(x.imag, x.real))
-                    lines.append(
-                        f"{_fmt(per[k], precision)}{_fmt(b, precision)}{i + 1:6d}"
-                        f"{_fmt(abs(x), precision)}{_fmt(pha, precision)}"
-                        f"{_fmt(x.real, precision)}{_fmt(x.imag, precision)}"
-                    )
+        lines = _complex_lines(per, order, beta_deg, values / s_exc, precision)
         out[suffix] = stem.with_name(stem.name + suffix)
         out[suffix].write_text("\n".join(lines) + "\n", encoding="utf-8")
 
@@ -734,3 +746,80 @@ def write_wamit(
         encoding="utf-8",
     )
     return out
+
+
+# -- motions (.4) ---------------------------------------------------------------------------
+def read_wamit_4(
+    path: PathLike,
+    *,
+    ulen: float = 1.0,
+    g: float = G,
+    water_depth: float = np.inf,
+    iperout: int = 1,
+    body: int = 0,
+    origin: npt.ArrayLike = (0.0, 0.0, 0.0),
+    checks: CheckMode = "raise",
+) -> DisplacementRAO:
+    """Read the motion RAOs of one body from a WAMIT ``.4`` file.
+
+    Parameters
+    ----------
+    path : the ``.4`` file (``PER BETA I Mod Pha Re Im``, as ``.3``).
+    ulen : [m] WAMIT's ULEN; rotations are ``ξ̄ / ULEN`` [rad/m].
+    g, water_depth : [m/s²], [m] of the run, for ``iperout`` 3 and 4.
+    iperout : meaning of the first column (1 period, 2 ω, 3 ω²L/g, 4 finite-depth kL).
+    body : 0-based index of the body in a multi-body run (modes ``6 body + 1 ..``).
+    origin : (3,) [m] the body's coordinate origin (XBODY) in the global frame: the point
+        whose motion the RAOs give.
+    checks : ``'raise'``, ``'warn'`` or ``'off'`` for the RAO import checks
+        (frequencies, headings, long-wave limits).
+
+    Returns
+    -------
+    DisplacementRAO [m/m, rad/m], exp(+iωt), phase relative to the crest at the global
+    origin, headings the propagation direction: WAMIT's conventions are Liftcast's.
+    """
+    if not ulen > 0:
+        raise ValueError("ulen must be positive")
+    src = Path(path)
+    w4 = read_wamit_3(src, iperout=iperout, ulen=ulen, g=g, water_depth=water_depth)
+    n_bodies = w4.x_bar.shape[2] // 6
+    if not 0 <= body < n_bodies:
+        raise WamitFormatError(f"{src}: body {body} out of range 0..{n_bodies - 1}")
+    values = w4.x_bar[:, :, 6 * body:6 * body + 6] / _motion_scale(ulen)
+    rao = DisplacementRAO(omega=w4.omega, beta=np.deg2rad(w4.beta_deg), values=values,
+                          origin=np.asarray(origin, dtype=float),
+                          provenance={"source": str(src), "format": "wamit-4",
+                                      "ulen_m": f"{ulen:g}", "body": str(body)})
+    apply_checks(check_rao(rao, water_depth=water_depth, g=g), source=str(src), mode=checks)
+    return rao
+
+
+def write_wamit_4(
+    rao: DisplacementRAO,
+    path: PathLike,
+    *,
+    ulen: float = 1.0,
+    iperout: int = 1,
+    g: float = G,
+    water_depth: float = np.inf,
+    precision: int = 6,
+) -> Path:
+    """Write one body's displacement RAOs as a WAMIT ``.4`` file (modes 1-6).
+
+    The RAOs must be about the body's coordinate origin (``rao.origin``) with phases
+    relative to the crest at the global origin, as WAMIT's are. Returns the path.
+    """
+    path = Path(path)
+    per = _from_omega(rao.omega, iperout, ulen, g, water_depth)
+    x_bar = rao.values * _motion_scale(ulen)
+    beta_deg = np.rad2deg(rao.beta)
+    order = np.argsort(per) if iperout == 1 else np.arange(per.size)
+    lines = _complex_lines(per, order, beta_deg, x_bar, precision)
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _motion_scale(ulen: float) -> FloatArray:
+    """Factor from dimensional RAOs to WAMIT's ``ξ̄``: 1 for translations, L for rotations."""
+    return np.array([1.0, 1.0, 1.0, ulen, ulen, ulen])
