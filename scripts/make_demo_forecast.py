@@ -30,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from liftcast.core.seastate import Location, SeaStateSeries, WavePartition
+from liftcast.core.seastate import Location, SeaStateSeries
+from liftcast.core.spectra import Partition
 from liftcast.io.forecast_json import read_forecast_json, write_forecast_json
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,7 +79,7 @@ def build_demo() -> SeaStateSeries:
 
     steps = []
     for k in range(N_STEPS):
-        swell = WavePartition(
+        swell = Partition(
             hs=round(float(hs_sw[k]), 3),
             tp=round(float(tp_sw[k]), 2),
             direction_from=math.radians(round(float(dir_sw[k]) % 360.0, 1)),
@@ -88,7 +89,7 @@ def build_demo() -> SeaStateSeries:
             gamma=3.0,
             label="swell",
         )
-        wind = WavePartition(
+        wind = Partition(
             hs=round(float(hs_ws[k]), 3),
             tp=round(float(tp_ws[k]), 2),
             direction_from=math.radians(round(float(dir_ws[k]) % 360.0, 1)),

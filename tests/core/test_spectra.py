@@ -308,6 +308,64 @@ def test_series_matches_single_sea_states() -> None:
     assert Partition(hs=1, tp=8, direction_from=0).spreading_value == DEFAULT_SPREADING["cos2s"]
 
 
+# -- partition spreading kinds and label -------------------------------------------------
+@pytest.mark.parametrize("sigma_deg", [10.0, 30.0, 60.0])
+def test_circular_spread_and_cos2s_give_the_same_directional_integral(sigma_deg: float) -> None:
+    """A "spread" partition is the cos-2s function of the same circular spread: for the same
+    Hs both integrate over direction to the same 1-D spectrum (same energy), bin by bin."""
+    w = _wide_grid(9.0, 1500)
+    sigma = math.radians(sigma_deg)
+    common = {"hs": 2.0, "tp": 9.0, "direction_from": math.radians(300.0), "gamma": 2.5}
+    spread = Partition(spreading_kind="spread", spreading=sigma, **common)
+    cos2s = Partition(spreading_kind="cos2s", spreading=2.0 / sigma**2 - 1.0, **common)
+    one_d = jonswap(w, hs=2.0, tp=9.0, gamma=2.5)
+    for step_deg in (5.0, 30.0):
+        th = np.deg2rad(np.arange(0.0, 360.0, step_deg))
+        a = directional_spectrum(w, th, spread)
+        b = directional_spectrum(w, th, cos2s)
+        np.testing.assert_allclose(a.frequency_spectrum(), one_d, rtol=1e-12, atol=1e-300)
+        np.testing.assert_allclose(b.frequency_spectrum(), one_d, rtol=1e-12, atol=1e-300)
+        assert float(a.hs()) == pytest.approx(float(b.hs()), rel=1e-12)
+        np.testing.assert_allclose(a.density, b.density, rtol=1e-9, atol=1e-15)
+    fine = directional_spectrum(w, np.deg2rad(np.arange(0.0, 360.0, 0.25)), spread)
+    assert float(fine.directional_spread()) == pytest.approx(sigma, rel=1e-3)
+    assert spread.r1 == pytest.approx(cos2s.r1, rel=1e-12)
+
+
+def test_partition_spread_kind_defaults_limits_and_label() -> None:
+    sigma = math.radians(30.0)
+    p = Partition(hs=1, tp=8, direction_from=0, spreading_kind="Spread", spreading=sigma,
+                  label="wind sea")
+    assert (p.spreading_kind, p.label) == ("spread", "wind sea")
+    kind, s = p.spreading_function
+    assert kind == "cos2s" and s == pytest.approx(2.0 / sigma**2 - 1.0, rel=1e-12)
+    assert p.r1 == pytest.approx(1.0 - sigma**2 / 2.0, rel=1e-15)
+    # σ = 0 is long-crested, σ >= √2 rad (81°) the isotropic cos-2s s = 0
+    narrow = Partition(hs=1, tp=8, direction_from=0, spreading_kind="spread", spreading=0.0)
+    assert narrow.spreading_function == ("cos2s", math.inf) and narrow.r1 == 1.0
+    wide = Partition(hs=1, tp=8, direction_from=0, spreading_kind="spread", spreading=1.5)
+    assert wide.spreading_function == ("cos2s", 0.0) and wide.r1 == 0.0
+    # the defaults of all kinds are the one DNV circular spread (cos² wind sea)
+    default = {k: Partition(hs=1, tp=8, direction_from=0, spreading_kind=k)
+               for k in ("cos2s", "cosn", "spread")}
+    assert default["spread"].spreading_value == DEFAULT_SPREADING["spread"]
+    assert default["spread"].spreading_function[1] == pytest.approx(DEFAULT_SPREADING["cos2s"],
+                                                                     rel=1e-12)
+    for k in ("cos2s", "cosn", "spread"):
+        assert default[k].r1 == pytest.approx(8.0 / (3.0 * math.pi), rel=1e-12)
+    assert default["cosn"].spreading_function == ("cosn", 2.0)
+    assert default["cos2s"].label == ""
+    # the label travels through mappings and takes part in equality
+    m = Partition.from_mapping({"hs_m": 1, "tp_s": 8, "direction_from_deg": 90.0,
+                                "spreading_kind": "spread", "spreading": sigma, "label": "swell"})
+    assert m == Partition(1, 8, math.radians(90.0), "spread", sigma, label="swell")
+    assert m != Partition(1, 8, math.radians(90.0), "spread", sigma)
+    with pytest.raises(SpectrumParameterError, match="circular spread"):
+        Partition(hs=1, tp=8, direction_from=0, spreading_kind="spread", spreading=math.inf)
+    with pytest.raises(ValueError, match="'spread'"):  # the message lists every kind
+        Partition(hs=1, tp=8, direction_from=0, spreading_kind="wrapped_normal")
+
+
 def test_energy_conserved_through_per_hz_per_degree_units() -> None:
     """m0 from S(ω, θ) per rad/s per rad equals m0 from the file units per Hz per degree."""
     w = np.geomspace(0.2, 4.0, 300)

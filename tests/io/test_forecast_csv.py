@@ -11,7 +11,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import liftcast
-from liftcast.core.seastate import SeaStateSeries, WavePartition
+from liftcast.core.seastate import SeaStateSeries
+from liftcast.core.spectra import Partition
 from liftcast.errors import InputError
 from liftcast.io import forecast_csv as fc
 from liftcast.io import forecast_json as fj
@@ -126,7 +127,7 @@ label = st.text(
     st.characters(codec="utf-8", exclude_categories=("Cc", "Cs", "Zl", "Zp")), max_size=10
 ).map(str.strip)
 partitions = st.builds(
-    WavePartition,
+    Partition,
     hs=st.floats(0.0, 15.0, **finite),
     tp=st.floats(1.0, 25.0, **finite),
     direction_from=st.floats(0.0, 2 * math.pi, exclude_max=True, **finite),
@@ -192,8 +193,21 @@ def test_spectral_steps_cannot_be_written_to_csv() -> None:
     from liftcast.core.seastate import partitions_to_spectrum
 
     spec = partitions_to_spectrum(
-        np.linspace(0.2, 2, 20), np.deg2rad([0.0, 90, 180, 270]), [WavePartition(1, 10, 0.0)]
+        np.linspace(0.2, 2, 20), np.deg2rad([0.0, 90, 180, 270]), [Partition(1, 10, 0.0)]
     )
     s = SeaStateSeries([np.datetime64("2024-01-01T00:00")], [spec])
     with pytest.raises(ValueError, match="JSON"):
         fc.forecast_csv_text(s)
+
+
+def test_writer_spells_spectra_as_the_files_do_and_refuses_cosn() -> None:
+    t0 = [np.datetime64("2024-01-01T00:00")]
+    spread = Partition(0.6, 6.0, math.radians(250.0), "spread", math.radians(30.0),
+                       spectrum="PM", label="wind sea")
+    back = fc.read_forecast_csv_text(fc.forecast_csv_text(SeaStateSeries(t0, [(spread,)])))
+    p = back.steps[0][0]
+    assert (p.spectrum, p.label, p.spreading_kind) == ("pierson_moskowitz", "wind sea", "spread")
+    assert p.spreading == pytest.approx(math.radians(30.0), rel=1e-12)
+    cosn = Partition(1.0, 7.0, 0.5, spreading_kind="cosn", spreading=4.0)
+    with pytest.raises(ValueError, match="'cosn' partition cannot be written"):
+        fc.forecast_csv_text(SeaStateSeries(t0, [(cosn,)]))

@@ -15,7 +15,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import liftcast
-from liftcast.core.seastate import SeaStateSeries, WavePartition
+from liftcast.core.seastate import SeaStateSeries
+from liftcast.core.spectra import Partition
 from liftcast.core.spectrum2d import DirectionalSpectrum
 from liftcast.errors import InputError
 from liftcast.io import forecast_json as fj
@@ -282,7 +283,7 @@ def test_extension_keys_are_allowed() -> None:
 # -- round trips ------------------------------------------------------------------------
 finite = {"allow_nan": False, "allow_infinity": False}
 partitions = st.builds(
-    WavePartition,
+    Partition,
     hs=st.floats(0.0, 15.0, **finite),
     tp=st.floats(1.0, 25.0, **finite),
     direction_from=st.floats(0.0, 2 * math.pi, exclude_max=True, **finite),
@@ -333,6 +334,20 @@ def test_write_read_round_trip(tmp_path_factory: pytest.TempPathFactory, s: SeaS
     path = tmp_path_factory.mktemp("rt") / "f.json"
     fj.write_forecast_json(s, path)
     assert_same_series(s, fj.read_forecast_json(path))
+
+
+def test_writer_spells_spectra_as_the_files_do_and_refuses_cosn() -> None:
+    """Partition accepts spectrum aliases ("PM") and cos-n spreading; the file takes neither."""
+    t0 = [np.datetime64("2024-01-01T00:00")]
+    pm = Partition(1.0, 9.0, math.radians(200.0), "cos2s", 10.0, spectrum="PM", label="swell")
+    doc = fj.forecast_to_dict(SeaStateSeries(t0, [(pm,)]))
+    assert doc["steps"][0]["partitions"][0]["spectrum"] == "pierson_moskowitz"
+    back = fj.read_forecast_json(doc).steps[0][0]
+    assert (back.spectrum, back.label, back.spreading_kind, back.spreading) == (
+        "pierson_moskowitz", "swell", "cos2s", 10.0)
+    cosn = Partition(1.0, 7.0, 0.5, spreading_kind="cosn", spreading=4.0)
+    with pytest.raises(ValueError, match="'cosn' partition cannot be written"):
+        fj.forecast_to_dict(SeaStateSeries(t0, [(cosn,)]))
 
 
 def test_written_file_is_deterministic(tmp_path: Path) -> None:

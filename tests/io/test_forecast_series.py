@@ -10,11 +10,11 @@ import pytest
 from liftcast.core.seastate import (
     SeaStateError,
     SeaStateSeries,
-    WavePartition,
     as_utc_datetime64,
     partitions_to_spectrum,
     regrid_spectrum,
 )
+from liftcast.core.spectra import Partition, SpectrumParameterError, directional_spectrum
 from liftcast.core.spectrum2d import DirectionalSpectrum, circular_bin_widths
 
 OMEGA = np.linspace(0.05, 4.0, 600)
@@ -22,13 +22,13 @@ THETA = np.deg2rad(np.arange(0.0, 360.0, 5.0))
 T0 = datetime(2024, 3, 1, tzinfo=UTC)
 
 
-def swell(**kw: object) -> WavePartition:
+def swell(**kw: object) -> Partition:
     base = dict(hs=1.2, tp=14.0, direction_from=np.deg2rad(200.0), spreading=12.0, gamma=3.0)
     base.update(kw)
-    return WavePartition(**base)  # type: ignore[arg-type]
+    return Partition(**base)  # type: ignore[arg-type]
 
 
-def wind_sea(**kw: object) -> WavePartition:
+def wind_sea(**kw: object) -> Partition:
     base = dict(
         hs=0.8,
         tp=6.0,
@@ -37,7 +37,7 @@ def wind_sea(**kw: object) -> WavePartition:
         spreading=np.deg2rad(30.0),
     )
     base.update(kw)
-    return WavePartition(**base)  # type: ignore[arg-type]
+    return Partition(**base)  # type: ignore[arg-type]
 
 
 def circ_deg(a: float, b: float) -> float:
@@ -119,7 +119,7 @@ def test_calm_step() -> None:
 
 
 def test_gamma_only_with_jonswap() -> None:
-    with pytest.raises(SeaStateError, match="gamma"):
+    with pytest.raises(SpectrumParameterError, match="gamma"):
         swell(spectrum="pierson_moskowitz")
     pm = partitions_to_spectrum(OMEGA, THETA, [swell(spectrum="pierson_moskowitz", gamma=None)])
     assert float(pm.hs()) == pytest.approx(1.2, rel=2e-3)  # PM: m0 = Hs²/16 exactly
@@ -130,16 +130,35 @@ def test_gamma_only_with_jonswap() -> None:
     [
         ({"hs": -0.1}, "hs"),
         ({"tp": 0.0}, "tp"),
-        ({"direction_from": 7.0}, "direction_from"),
+        ({"direction_from": float("nan")}, "direction_from"),
         ({"spreading": float("nan")}, "spreading"),
-        ({"spreading_kind": "cosn"}, "spreading_kind"),
+        ({"spreading_kind": "wrapped_normal"}, "spreading kind"),
         ({"spectrum": "bretschneider"}, "spectrum"),
-        ({"gamma": 0.5}, "gamma"),
+        ({"spreading_kind": "spread", "spreading": float("inf")}, "circular spread"),
     ],
 )
 def test_partition_validation(kw: dict, field: str) -> None:
-    with pytest.raises(SeaStateError, match=f"partition.{field}"):
+    with pytest.raises(ValueError, match=field):
         swell(**kw)
+
+
+def test_series_takes_cosn_partitions_and_their_closed_form_direction() -> None:
+    """A cos-n partition (no forecast-file form) works in a series like in spectra."""
+    wind = Partition(hs=1.5, tp=7.0, direction_from=np.deg2rad(160.0), spreading_kind="cosn",
+                     spreading=4.0, label="wind sea")
+    parts = (swell(), wind, wind_sea(spectrum="pierson_moskowitz"))
+    s = SeaStateSeries([T0], [parts])
+    spec = s.to_spectra(OMEGA, THETA)
+    np.testing.assert_allclose(
+        spec.density[0], directional_spectrum(OMEGA, THETA, parts).density, rtol=1e-12, atol=0
+    )
+    fine = s.to_spectra(OMEGA, np.deg2rad(np.arange(0.0, 360.0, 1.0)))
+    assert circ_deg(s.mean_direction()[0], fine.mean_direction()[0]) < 0.3
+
+
+def test_a_step_of_other_objects_is_refused() -> None:
+    with pytest.raises(SeaStateError, match="Partitions"):
+        SeaStateSeries([T0], [({"hs": 1.0, "tp": 8.0, "direction_from": 0.0},)])
 
 
 # -- spectral steps ---------------------------------------------------------------------

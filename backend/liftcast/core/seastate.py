@@ -2,9 +2,9 @@
 
 A :class:`SeaStateSeries` holds, for each UTC time step, either
 
-- a **parametric** sea state: a tuple of :class:`WavePartition` (Hs [m], Tp [s],
-  coming-from direction [rad, nautical], spreading, spectrum shape, γ), as forecast
-  providers and our JSON/CSV formats give them; or
+- a **parametric** sea state: a tuple of :class:`liftcast.core.spectra.Partition`
+  (Hs [m], Tp [s], coming-from direction [rad, nautical], spreading, spectrum shape, γ,
+  label), as forecast providers and our JSON/CSV formats give them; or
 - a **spectral** sea state: one :class:`~liftcast.core.spectrum2d.DirectionalSpectrum`
   (per rad/s per rad, nautical coming-from), as WAVEWATCH III and buoys give them.
 
@@ -22,21 +22,20 @@ import logging
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime, timedelta
-from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 
 from liftcast.core import spectra, spectral_params
-from liftcast.core.directional import cos2s_s_from_spread
+from liftcast.core.spectra import Partition
 from liftcast.core.spectrum2d import DirectionalSpectrum, circular_bin_widths
 
 LOG = logging.getLogger(__name__)
 
 FloatArray = npt.NDArray[np.float64]
 TimeArray = npt.NDArray[np.datetime64]
-SpreadingKind = Literal["cos2s", "spread"]
-SPREADING_KINDS: tuple[str, ...] = ("cos2s", "spread")
+#: Spectrum names of the forecast files (:mod:`liftcast.io.forecast_json`), in the order
+#: parametric steps are summed; :func:`liftcast.core.spectra.canonical_spectrum` maps them.
 SPECTRUM_TYPES: tuple[str, ...] = ("jonswap", "pierson_moskowitz", "torsethaugen")
 TWO_PI = 2.0 * np.pi
 _EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
@@ -65,85 +64,7 @@ class Location:
             raise SeaStateError(f"location.water_depth_m: must be > 0, got {depth!r}")
 
 
-@dataclass(frozen=True)
-class WavePartition:
-    """One parametric wave system (swell or wind sea).
-
-    Attributes
-    ----------
-    hs : [m] significant wave height, >= 0.
-    tp : [s] peak period, > 0.
-    direction_from : [rad] nautical coming-from mean direction, in [0, 2π).
-    spreading_kind : ``"cos2s"`` (``spreading`` is the exponent s of
-        ``cos^{2s}(Δθ/2)``) or ``"spread"`` (``spreading`` is the circular spread σ
-        [rad], ``σ = √(2 (1 − m1))``; σ = 0 is a long-crested sea).
-    spreading : s [-] or σ [rad], >= 0.
-    spectrum : frequency spectrum shape: ``"jonswap"``, ``"pierson_moskowitz"``,
-        ``"torsethaugen"`` (DNV-RP-C205 forms, :mod:`liftcast.core.spectra`).
-    gamma : JONSWAP peak enhancement γ (>= 1); ``None`` = DNV default from Tp/√Hs.
-        Only for ``"jonswap"``.
-    label : free text, e.g. ``"swell"`` or ``"wind sea"``.
-    """
-
-    hs: float
-    tp: float
-    direction_from: float
-    spreading_kind: SpreadingKind = "cos2s"
-    spreading: float = 8.0
-    spectrum: str = "jonswap"
-    gamma: float | None = None
-    label: str = ""
-
-    def __post_init__(self) -> None:
-        checks = (
-            ("hs", self.hs, self.hs >= 0, "must be finite and >= 0 m"),
-            ("tp", self.tp, self.tp > 0, "must be finite and > 0 s"),
-            (
-                "direction_from",
-                self.direction_from,
-                0.0 <= self.direction_from < TWO_PI,
-                "must be in [0, 2π) rad",
-            ),
-            ("spreading", self.spreading, self.spreading >= 0, "must be finite and >= 0"),
-        )
-        for name, value, ok, what in checks:
-            if not (np.isfinite(value) and ok):
-                raise SeaStateError(f"partition.{name}: {what}, got {value!r}")
-        if self.spreading_kind not in SPREADING_KINDS:
-            raise SeaStateError(
-                f"partition.spreading_kind: must be one of {SPREADING_KINDS}, "
-                f"got {self.spreading_kind!r}"
-            )
-        if self.spectrum not in SPECTRUM_TYPES:
-            raise SeaStateError(
-                f"partition.spectrum: must be one of {SPECTRUM_TYPES}, got {self.spectrum!r}"
-            )
-        if self.gamma is not None and not (np.isfinite(self.gamma) and self.gamma >= 1.0):
-            raise SeaStateError(f"partition.gamma: must be >= 1, got {self.gamma!r}")
-        if self.gamma is not None and self.spectrum != "jonswap":
-            raise SeaStateError(
-                f"partition.gamma: a JONSWAP parameter, but the spectrum is {self.spectrum!r}"
-            )
-
-    @property
-    def cos2s_s(self) -> float:
-        """Exponent s of the equivalent cos-2s spreading (same circular spread)."""
-        if self.spreading_kind == "cos2s":
-            return float(self.spreading)
-        if self.spreading == 0:
-            return float("inf")
-        return float(cos2s_s_from_spread(self.spreading))
-
-    @property
-    def r1(self) -> float:
-        """First circular moment |c1| of the spreading (1 for a long-crested sea)."""
-        if self.spreading_kind == "spread":
-            return max(1.0 - 0.5 * self.spreading**2, 0.0)
-        s = self.spreading
-        return s / (s + 1.0)
-
-
-Step = tuple[WavePartition, ...] | DirectionalSpectrum
+Step = tuple[Partition, ...] | DirectionalSpectrum
 
 
 def as_utc_datetime64(times: Iterable[object] | npt.ArrayLike) -> TimeArray:
@@ -183,8 +104,9 @@ class SeaStateSeries:
     Attributes
     ----------
     times : (nt,) ``datetime64[ns]`` UTC, strictly increasing.
-    steps : nt entries, each a tuple of :class:`WavePartition` (parametric; an empty
-        tuple is a flat calm) or a single (un-batched) DirectionalSpectrum.
+    steps : nt entries, each a tuple of :class:`~liftcast.core.spectra.Partition`
+        (parametric; an empty tuple is a flat calm) or a single (un-batched)
+        DirectionalSpectrum.
     name, source : free text (source: provider, model or file).
     location : :class:`Location`.
     issued : ``datetime64[ns]`` UTC issue time of a forecast, or ``None``.
@@ -218,8 +140,8 @@ class SeaStateSeries:
                         f"steps[{i}]: a spectral step must be one spectrum, batch shape "
                         f"{s.batch_shape}; use SeaStateSeries.from_spectra for a batch"
                     )
-            elif not all(isinstance(p, WavePartition) for p in s):
-                raise SeaStateError(f"steps[{i}]: must be WavePartitions or a spectrum")
+            elif not all(isinstance(p, Partition) for p in s):
+                raise SeaStateError(f"steps[{i}]: must be Partitions or a spectrum")
         issued = None if self.issued is None else as_utc_datetime64([self.issued])[0]
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "steps", steps)
@@ -291,7 +213,7 @@ class SeaStateSeries:
             for idx, ref in groups
         ]
 
-    def _parametric_steps(self) -> tuple[npt.NDArray[np.intp], list[tuple[WavePartition, ...]]]:
+    def _parametric_steps(self) -> tuple[npt.NDArray[np.intp], list[tuple[Partition, ...]]]:
         idx = np.flatnonzero(self.is_parametric)
         return idx, [self.steps[i] for i in idx]  # type: ignore[misc]
 
@@ -378,47 +300,57 @@ def _same_grid(step: Step, ref: DirectionalSpectrum) -> bool:
 
 
 def _parametric_density(
-    omega: FloatArray, direction: FloatArray, steps: Sequence[Sequence[WavePartition]]
+    omega: FloatArray, direction: FloatArray, steps: Sequence[Sequence[Partition]]
 ) -> FloatArray:
     """(n, nω, nθ) [m² s/rad²] densities of n parametric steps, in a few vectorised calls.
 
     This is the single place where parametric sea states meet the spectrum formulas of
-    :mod:`liftcast.core.spectra` (JONSWAP, Pierson-Moskowitz, Torsethaugen, cos-2s
-    spreading integrated over the direction bins). Partitions are grouped by spectrum
-    type and padded with Hs = 0 (which contributes nothing) so that each type is one
-    call of :func:`liftcast.core.spectra.directional_spectrum_series` over all steps.
+    :mod:`liftcast.core.spectra` (JONSWAP, Pierson-Moskowitz, Torsethaugen, cos-2s or
+    cos-n spreading integrated over the direction bins). Partitions are grouped by
+    spectrum type and spreading function ("spread" ones are cos-2s,
+    :attr:`~liftcast.core.spectra.Partition.spreading_function`) and padded with Hs = 0
+    (which contributes nothing) so that each group is one call of
+    :func:`liftcast.core.spectra.directional_spectrum_series` over all steps.
     """
     out = np.zeros((len(steps), omega.size, direction.size))
-    for kind in SPECTRUM_TYPES:
-        per_step = [[p for p in s if p.spectrum == kind] for s in steps]
-        width = max((len(ps) for ps in per_step), default=0)
-        if width == 0:
-            continue
-        shape = (len(steps), width)
-        hs, tp, d = np.zeros(shape), np.ones(shape), np.zeros(shape)
-        s_par, gam = np.ones(shape), np.full(shape, np.nan)
-        for i, ps in enumerate(per_step):
-            for j, p in enumerate(ps):
-                hs[i, j], tp[i, j], d[i, j] = p.hs, p.tp, p.direction_from
-                s_par[i, j] = p.cos2s_s
-                gam[i, j] = np.nan if p.gamma is None else p.gamma
-        spec = spectra.directional_spectrum_series(
-            omega,
-            direction,
-            hs=hs,
-            tp=tp,
-            direction_from=d,
-            spreading=s_par,
-            spreading_kind="cos2s",
-            spectrum=kind,
-            gamma=gam if kind == "jonswap" else None,
-        )
-        out += spec.density
+    keyed = [
+        [(spectra.canonical_spectrum(p.spectrum), *p.spreading_function, p) for p in s]
+        for s in steps
+    ]
+    for kind in map(spectra.canonical_spectrum, SPECTRUM_TYPES):
+        for function in ("cos2s", "cosn"):
+            per_step = [
+                [(p, param) for k, f, param, p in s if k == kind and f == function]
+                for s in keyed
+            ]
+            width = max((len(ps) for ps in per_step), default=0)
+            if width == 0:
+                continue
+            shape = (len(steps), width)
+            hs, tp, d = np.zeros(shape), np.ones(shape), np.zeros(shape)
+            s_par, gam = np.ones(shape), np.full(shape, np.nan)
+            for i, ps in enumerate(per_step):
+                for j, (p, param) in enumerate(ps):
+                    hs[i, j], tp[i, j], d[i, j] = p.hs, p.tp, p.direction_from
+                    s_par[i, j] = param
+                    gam[i, j] = np.nan if p.gamma is None else p.gamma
+            spec = spectra.directional_spectrum_series(
+                omega,
+                direction,
+                hs=hs,
+                tp=tp,
+                direction_from=d,
+                spreading=s_par,
+                spreading_kind=function,
+                spectrum=kind,
+                gamma=gam if kind == "jonswap" else None,
+            )
+            out += spec.density
     return out
 
 
 def partitions_to_spectrum(
-    omega: npt.ArrayLike, direction: npt.ArrayLike, partitions: Sequence[WavePartition]
+    omega: npt.ArrayLike, direction: npt.ArrayLike, partitions: Sequence[Partition]
 ) -> DirectionalSpectrum:
     """Sum of the partitions' directional spectra on the grid (one sea state).
 

@@ -17,8 +17,10 @@ Formulas (DNV-RP-C205, 2010/2019 editions, same text):
 - Torsethaugen two-peak spectrum (§3.5.7, Torsethaugen & Haver 2004 simplified model),
   see :func:`torsethaugen`.
 
-Directional sea states (:func:`directional_spectrum`) are sums of partitions, each a
-1-D spectrum times a spreading function integrated exactly over the direction bins
+Directional sea states (:func:`directional_spectrum`) are sums of partitions
+(:class:`Partition`, the one container of a parametric wave system, also used by the
+sea-state series of :mod:`liftcast.core.seastate`), each a 1-D spectrum times a
+spreading function integrated exactly over the direction bins
 (:func:`liftcast.core.spreading.spreading_weights`), on the nautical coming-from grid of
 :class:`liftcast.core.spectrum2d.DirectionalSpectrum`.
 """
@@ -35,8 +37,14 @@ import numpy as np
 import numpy.typing as npt
 
 from liftcast.core.constants import G
+from liftcast.core.directional import cos2s_s_from_spread
 from liftcast.core.spectrum2d import DirectionalSpectrum
-from liftcast.core.spreading import canonical_kind, spreading_weights
+from liftcast.core.spreading import (
+    SpreadingError,
+    canonical_kind,
+    first_circular_moment,
+    spreading_weights,
+)
 
 LOG = logging.getLogger(__name__)
 
@@ -52,10 +60,20 @@ _KIND_ALIASES = {
     "torsethaugen": "torsethaugen",
 }
 
+#: Spreading kinds of a :class:`Partition`: the cos-2s and cos-n functions of
+#: :mod:`liftcast.core.spreading`, or ``"spread"``, a Kuik circular spread σ [rad] realised as
+#: the cos-2s function of the same spread.
+PARTITION_SPREADING_KINDS: tuple[str, ...] = ("cos2s", "cosn", "spread")
+
 #: Default spreading parameters when a partition gives none: DNV-RP-C205 §3.5.8.4 calls
 #: cos^n with n = 2–4 typical of wind sea; n = 2 is used, and for cos-2s the s with the same
-#: circular spread (r1 = 8/(3π) for n = 2, so s = r1/(1 − r1) = 8/(3π − 8) ≈ 5.61).
-DEFAULT_SPREADING: dict[str, float] = {"cosn": 2.0, "cos2s": 8.0 / (3.0 * math.pi - 8.0)}
+#: circular spread (r1 = 8/(3π) for n = 2, so s = r1/(1 − r1) = 8/(3π − 8) ≈ 5.61), for
+#: "spread" that circular spread itself, σ = √(2 (1 − r1)) ≈ 0.55 rad (31.5°).
+DEFAULT_SPREADING: dict[str, float] = {
+    "cosn": 2.0,
+    "cos2s": 8.0 / (3.0 * math.pi - 8.0),
+    "spread": math.sqrt(2.0 * (1.0 - 8.0 / (3.0 * math.pi))),
+}
 
 #: Torsethaugen & Haver (2004) simplified model constants, as tabulated in DNV-RP-C205 §3.5.7.
 TORSETHAUGEN_CONSTANTS: dict[str, float] = {
@@ -317,7 +335,9 @@ def torsethaugen(omega: npt.ArrayLike, *, hs: npt.ArrayLike, tp: npt.ArrayLike) 
     return np.asarray(s1 + s2)
 
 
-def _kind(kind: str) -> str:
+def canonical_spectrum(kind: str) -> str:
+    """Canonical spectrum name, ``"pm"``, ``"jonswap"`` or ``"torsethaugen"`` (accepts
+    e.g. ``"pierson_moskowitz"``, ``"JONSWAP"``)."""
     k = str(kind).lower().replace("-", "").replace("_", "").replace(" ", "")
     if k not in _KIND_ALIASES:
         raise SpectrumParameterError(f"spectrum kind must be one of {SPECTRUM_KINDS}, got {kind!r}")
@@ -336,7 +356,7 @@ def spectrum_1d(
 
     ``gamma`` is a JONSWAP parameter; for the other kinds it must be ``None`` (or NaN).
     """
-    k = _kind(kind)
+    k = canonical_spectrum(kind)
     if k == "jonswap":
         return jonswap(omega, hs=hs, tp=tp, gamma=gamma)
     if gamma is not None and not np.all(np.isnan(np.asarray(gamma, dtype=float))):
@@ -358,23 +378,41 @@ _MAPPING_KEYS = {
     "spreading": "spreading",
     "spectrum": "spectrum",
     "gamma": "gamma",
+    "label": "label",
 }
+
+
+def _spreading_kind(kind: str) -> str:
+    """Canonical partition spreading kind, one of :data:`PARTITION_SPREADING_KINDS`."""
+    if str(kind).lower().replace("-", "").replace("_", "").replace(" ", "") == "spread":
+        return "spread"
+    try:
+        return canonical_kind(kind)
+    except SpreadingError:
+        raise SpreadingError(
+            f"spreading kind must be one of {PARTITION_SPREADING_KINDS}, got {kind!r}"
+        ) from None
 
 
 @dataclass(frozen=True)
 class Partition:
-    """One wave system of a sea state.
+    """One parametric wave system of a sea state (swell or wind sea).
 
     Attributes
     ----------
     hs : [m] significant wave height, >= 0.
     tp : [s] peak period, > 0.
     direction_from : [rad] mean direction, nautical coming-from (clockwise from North).
-    spreading_kind : ``"cos2s"`` or ``"cosn"``.
-    spreading : s (cos-2s) or n (cos-n); ``inf`` = long-crested; ``None`` =
-        :data:`DEFAULT_SPREADING` (DNV's wind-sea cos²).
-    spectrum : ``"jonswap"``, ``"pm"`` or ``"torsethaugen"``.
+    spreading_kind : ``"cos2s"`` (``spreading`` is s of ``cos^{2s}(Δθ/2)``), ``"cosn"``
+        (n of ``cos^n(Δθ)``) or ``"spread"`` (the Kuik circular spread σ [rad],
+        ``σ = √(2 (1 − r1))``, realised as the cos-2s function of that spread; see
+        :attr:`spreading_function`).
+    spreading : s, n or σ; long-crested is s or n = ``inf``, σ = 0; ``None`` =
+        :data:`DEFAULT_SPREADING` of the kind (DNV's wind-sea cos²).
+    spectrum : ``"jonswap"``, ``"pm"`` or ``"torsethaugen"`` (aliases such as
+        ``"pierson_moskowitz"`` accepted and kept as given).
     gamma : JONSWAP peak enhancement; ``None`` = DNV default from Tp/√Hs.
+    label : free text, e.g. ``"swell"`` or ``"wind sea"``.
     """
 
     hs: float
@@ -384,6 +422,7 @@ class Partition:
     spreading: float | None = None
     spectrum: str = "jonswap"
     gamma: float | None = None
+    label: str = ""
 
     def __post_init__(self) -> None:
         _hs_tp(self.hs, self.tp)
@@ -391,13 +430,20 @@ class Partition:
             raise SpectrumParameterError(
                 f"direction_from must be finite [rad], got {self.direction_from!r}"
             )
-        _kind(self.spectrum)
-        object.__setattr__(self, "spreading_kind", canonical_kind(self.spreading_kind))
+        canonical_spectrum(self.spectrum)
+        object.__setattr__(self, "spreading_kind", _spreading_kind(self.spreading_kind))
         if self.spreading is not None and not float(self.spreading) >= 0:
             raise SpectrumParameterError(
                 f"spreading must be >= 0 or inf, got {self.spreading!r}"
             )
-        if self.gamma is not None and _kind(self.spectrum) != "jonswap":
+        if self.spreading_kind == "spread" and self.spreading is not None and math.isinf(
+            float(self.spreading)
+        ):
+            raise SpectrumParameterError(
+                f"spreading: a circular spread must be finite [rad] (0 = long-crested), "
+                f"got {self.spreading!r}"
+            )
+        if self.gamma is not None and canonical_spectrum(self.spectrum) != "jonswap":
             raise SpectrumParameterError(
                 f"gamma is a JONSWAP parameter; partition spectrum is {self.spectrum!r}"
             )
@@ -409,10 +455,31 @@ class Partition:
             return DEFAULT_SPREADING[self.spreading_kind]
         return float(self.spreading)
 
+    @property
+    def spreading_function(self) -> tuple[str, float]:
+        """The spreading function used: ``("cos2s", s)`` or ``("cosn", n)``.
+
+        A ``"spread"`` partition is the cos-2s function of the same circular spread,
+        ``s = 2/σ² − 1`` (Kuik et al. 1988): σ = 0 gives ``s = inf`` (long-crested),
+        σ >= √2 rad (81°) the isotropic ``s = 0``.
+        """
+        if self.spreading_kind == "spread":
+            return "cos2s", float(cos2s_s_from_spread(self.spreading_value))
+        return self.spreading_kind, self.spreading_value
+
+    @property
+    def r1(self) -> float:
+        """First circular moment ``|c1|`` [-] of the spreading (1 for a long-crested sea)."""
+        if self.spreading_kind == "spread":
+            # σ² = 2 (1 − r1) exactly; σ beyond √2 rad is the isotropic r1 = 0
+            return max(1.0 - 0.5 * self.spreading_value**2, 0.0)
+        return float(first_circular_moment(self.spreading_kind, self.spreading_value))
+
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> Partition:
         """Build from a mapping; accepts ``hs``/``hs_m``, ``tp``/``tp_s``,
-        ``direction_from``/``direction_from_rad`` [rad] or ``direction_from_deg`` [deg]."""
+        ``direction_from``/``direction_from_rad`` [rad] or ``direction_from_deg`` [deg], and
+        the other fields by name (a ``"spread"`` spreading is in rad here too)."""
         kwargs: dict[str, Any] = {}
         for key, value in data.items():
             if key == "direction_from_deg":
@@ -463,14 +530,15 @@ def directional_spectrum(
         parts = [_as_partition(p) for p in partitions]
     if not parts:
         raise SpectrumParameterError("partitions must hold at least one partition")
+    functions = [p.spreading_function for p in parts]
     spec = directional_spectrum_series(
         omega,
         direction,
         hs=[[p.hs for p in parts]],
         tp=[[p.tp for p in parts]],
         direction_from=[[p.direction_from for p in parts]],
-        spreading=[[p.spreading_value for p in parts]],
-        spreading_kind=[p.spreading_kind for p in parts],
+        spreading=[[param for _, param in functions]],
+        spreading_kind=[kind for kind, _ in functions],
         spectrum=[p.spectrum for p in parts],
         gamma=[[np.nan if p.gamma is None else p.gamma for p in parts]],
     )

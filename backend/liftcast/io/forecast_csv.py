@@ -33,18 +33,15 @@ from pathlib import Path
 
 import numpy as np
 
-from liftcast.core.seastate import (
-    SPECTRUM_TYPES,
-    Location,
-    SeaStateError,
-    SeaStateSeries,
-    WavePartition,
-)
+from liftcast.core.seastate import SPECTRUM_TYPES, Location, SeaStateError, SeaStateSeries
+from liftcast.core.spectra import Partition
 from liftcast.core.spectrum2d import DirectionalSpectrum
 from liftcast.errors import InputError
 from liftcast.io.forecast_json import (
     check_period,
     direction_deg_out,
+    file_spectrum_name,
+    file_spreading,
     format_utc_time,
     parse_utc_time,
     partition_from_fields,
@@ -180,7 +177,7 @@ def _read_text(text: str, src: str | None) -> SeaStateSeries:
     col = {h: k for k, h in enumerate(header)}
 
     times: list[np.datetime64] = []
-    steps: list[list[WavePartition]] = []
+    steps: list[list[Partition]] = []
     for r, row in enumerate(rows[1:]):
         lineno = start + 2 + r
         if not row or all(not c.strip() for c in row):
@@ -239,7 +236,7 @@ def _read_text(text: str, src: str | None) -> SeaStateSeries:
 
 def _row_partition(
     cell: dict[str, str], where: Callable[[str], str], src: str | None
-) -> WavePartition:
+) -> Partition:
     for key in ("hs_m", "tp_s", "direction_from_deg"):
         if not cell[key]:
             raise InputError(where(key), "required", source=src)
@@ -315,8 +312,9 @@ def forecast_csv_text(series: SeaStateSeries) -> str:
                 f"steps[{i}]: a 2-D spectrum cannot be written to forecast CSV (use JSON)"
             )
     parts = [p for s in series.steps for p in s]  # type: ignore[union-attr]
-    use_s = any(p.spreading_kind == "cos2s" for p in parts) or not parts
-    use_sp = any(p.spreading_kind == "spread" for p in parts)
+    kinds = [file_spreading(p)[0] for p in parts]
+    use_s = "cos2s" in kinds or not parts
+    use_sp = "spread_deg" in kinds
     header = ["time_utc", "partition", "hs_m", "tp_s", "direction_from_deg"]
     header += (["spreading_s"] if use_s else []) + (["spread_deg"] if use_sp else [])
     header += ["spectrum", "gamma"]
@@ -343,17 +341,18 @@ def forecast_csv_text(series: SeaStateSeries) -> str:
             w.writerow([ts] + [""] * (len(header) - 1))
             continue
         for p in step:  # type: ignore[union-attr]
+            kind, spreading = file_spreading(p)
             row = {
                 "time_utc": ts,
                 "partition": _one_line(p.label),
                 "hs_m": _fmt(p.hs),
                 "tp_s": _fmt(p.tp),
                 "direction_from_deg": _fmt(direction_deg_out(p.direction_from)),
-                "spreading_s": _fmt(p.spreading) if p.spreading_kind == "cos2s" else "",
-                "spread_deg": _fmt(round(np.rad2deg(p.spreading), 10))
-                if p.spreading_kind == "spread"
+                "spreading_s": _fmt(spreading) if kind == "cos2s" else "",
+                "spread_deg": _fmt(round(np.rad2deg(spreading), 10))
+                if kind == "spread_deg"
                 else "",
-                "spectrum": p.spectrum,
+                "spectrum": file_spectrum_name(p.spectrum),
                 "gamma": "" if p.gamma is None else _fmt(p.gamma),
             }
             w.writerow([row[h] for h in header])

@@ -37,14 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from liftcast.core.seastate import (
-    SPECTRUM_TYPES,
-    Location,
-    SeaStateError,
-    SeaStateSeries,
-    Step,
-    WavePartition,
-)
+from liftcast.core.seastate import SPECTRUM_TYPES, Location, SeaStateSeries, Step
+from liftcast.core.spectra import Partition, canonical_spectrum
 from liftcast.core.spectrum2d import DirectionalSpectrum, circular_bin_widths
 from liftcast.errors import InputError
 
@@ -71,6 +65,8 @@ _PARTITION_KEYS = {
     "gamma",
 }
 _SPECTRUM_KEYS = {"frequency_hz", "direction_deg", "density_m2_per_hz_per_deg"}
+# a Partition may spell its spectrum "pm" or "JONSWAP"; files use the SPECTRUM_TYPES names
+_FILE_SPECTRUM = {canonical_spectrum(name): name for name in SPECTRUM_TYPES}
 
 _TIME_RE = re.compile(
     r"^(\d{4})-(\d{2})-(\d{2})[T ](\d{2}):(\d{2})(?::(\d{2})(?:\.(\d{1,9}))?)?"
@@ -176,21 +172,40 @@ def partition_from_fields(
     spectrum: str,
     gamma: float | None,
     label: str,
-) -> WavePartition:
-    """File units (m, s, deg) to a core :class:`WavePartition` (rad inside)."""
+) -> Partition:
+    """File units (m, s, deg) to a core :class:`~liftcast.core.spectra.Partition` (rad
+    inside); ``spreading_kind`` is the file's ``"cos2s"`` or ``"spread_deg"``."""
     if spreading_kind == "cos2s":
         kind, value = "cos2s", spreading_value
     else:
         kind, value = "spread", math.radians(spreading_value)
-    return WavePartition(
+    return Partition(
         hs=hs_m,
         tp=tp_s,
         direction_from=math.radians(direction_from_deg) % (2 * math.pi),
-        spreading_kind=kind,  # type: ignore[arg-type]
+        spreading_kind=kind,
         spreading=value,
         spectrum=spectrum,
         gamma=gamma,
         label=label,
+    )
+
+
+def file_spectrum_name(spectrum: str) -> str:
+    """A partition's spectrum name as the files spell it (one of ``SPECTRUM_TYPES``)."""
+    return _FILE_SPECTRUM[canonical_spectrum(spectrum)]
+
+
+def file_spreading(p: Partition) -> tuple[str, float]:
+    """A partition's spreading in file terms: ``("cos2s", s)`` or ``("spread_deg", σ)``
+    with σ still in rad (each writer formats it); cos-n has no file form."""
+    if p.spreading_kind == "cos2s":
+        return "cos2s", p.spreading_value
+    if p.spreading_kind == "spread":
+        return "spread_deg", p.spreading_value
+    raise ValueError(
+        f"a {p.spreading_kind!r} partition cannot be written to a forecast file "
+        "(cos2s or spread spreading only)"
     )
 
 
@@ -336,7 +351,7 @@ def _read_spreading(value: object, field: str, src: str | None) -> tuple[str, fl
     raise InputError(f"{field}.kind", f"must be 'cos2s' or 'spread_deg', got {kind!r}", source=src)
 
 
-def _read_partition(value: object, field: str, src: str | None) -> WavePartition:
+def _read_partition(value: object, field: str, src: str | None) -> Partition:
     p = _obj(value, field, src, _PARTITION_KEYS)
     for key in ("hs_m", "tp_s", "direction_from_deg", "spreading"):
         if key not in p:
@@ -379,7 +394,7 @@ def _read_partition(value: object, field: str, src: str | None) -> WavePartition
             gamma=gamma,
             label=label,
         )
-    except SeaStateError as exc:  # pragma: no cover - every field was checked above
+    except ValueError as exc:  # pragma: no cover - every field was checked above
         raise InputError(field, str(exc), source=src) from None
 
 
@@ -550,11 +565,12 @@ def loads_forecast_json(text: str | bytes, *, source: str | None = None) -> SeaS
 
 
 # -- writing ----------------------------------------------------------------------------
-def _partition_dict(p: WavePartition) -> dict[str, Any]:
-    if p.spreading_kind == "cos2s":
-        spreading: dict[str, Any] = {"kind": "cos2s", "s": float(p.spreading)}
+def _partition_dict(p: Partition) -> dict[str, Any]:
+    kind, value = file_spreading(p)
+    if kind == "cos2s":
+        spreading: dict[str, Any] = {"kind": "cos2s", "s": float(value)}
     else:
-        spreading = {"kind": "spread_deg", "value": round(math.degrees(p.spreading), 10)}
+        spreading = {"kind": "spread_deg", "value": round(math.degrees(value), 10)}
     out: dict[str, Any] = {}
     if p.label:
         out["label"] = p.label
@@ -563,7 +579,7 @@ def _partition_dict(p: WavePartition) -> dict[str, Any]:
         tp_s=float(p.tp),
         direction_from_deg=direction_deg_out(p.direction_from),
         spreading=spreading,
-        spectrum=p.spectrum,
+        spectrum=file_spectrum_name(p.spectrum),
     )
     if p.gamma is not None:
         out["gamma"] = float(p.gamma)
