@@ -32,3 +32,15 @@ def parse_options(options: str) -> dict[str, Any]:
     if not isinstance(opts, dict):
         raise InputError("options", "must be a JSON object")
     return opts
+
+
+async def read_import_form(
+    files: list[UploadFile], options: str, limit: int
+) -> tuple[list[tuple[str, bytes]], dict[str, Any]]:
+    """The ``(filename, bytes)`` uploads and the reader options of an import form.
+
+    The options are parsed first, so a malformed options field is refused before any
+    file is read; the files are read as :func:`read_uploads` (at most ``limit`` bytes).
+    """
+    opts = parse_options(options)
+    return await read_uploads(files, limit), opts

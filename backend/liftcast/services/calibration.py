@@ -26,6 +26,7 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from liftcast.db.lookup import get_by_id
 from liftcast.db.models import Calibration, LiftRecordRow, StageModel
 from liftcast.errors import InputError, NotFound
 
@@ -149,16 +150,13 @@ def calibrate_stored_record(
         raise InputError("stage_model", f"record {row.name!r} names no stage model; give one "
                          "(model)")
     record = rec_svc.read_archive(archive, model=inputs)
-    base_row: StageModel | None
     if inputs.row_id is None:
         base_row = store_stage_model(session, name=inputs.model.name or f"{row.name} model",
                                      model=model_to_dict(inputs.model), stage=row.stage,
                                      reason=f"embedded in record {row.name!r}",
                                      created_by=created_by)
     else:
-        base_row = session.get(StageModel, inputs.row_id)
-    if base_row is None:
-        raise NotFound("stage model", inputs.row_id)
+        base_row = get_by_id(session, StageModel, inputs.row_id, "stage model")
     chain = chain_from_dict((base_row.calibration or {}).get("measurement_chain"))
     settings = settings_from(options, specific_force=flags)
     try:

@@ -6,23 +6,23 @@ transaction as the row, so a failed import leaves nothing behind.
 
 from __future__ import annotations
 
-import tempfile
-import zipfile
-from collections.abc import Callable
-from io import BytesIO
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from liftcast.core.hydro import HydroDatabase, HydroDataError
 from liftcast.db.blobs import get_blob, put_blob
-from liftcast.db.lookup import is_row_id
+from liftcast.db.lookup import get_by_id_or_name, name_taken
 from liftcast.db.models import HydroDataset
-from liftcast.errors import Conflict, InputError, NotFound
+from liftcast.errors import Conflict, InputError
 from liftcast.io.hydro_npz import hydro_from_bytes, hydro_to_bytes
+from liftcast.services.uploads import Reader, read_uploaded
+
+# Re-exported: the upload helpers lived here before services/uploads.py.
+from liftcast.services.uploads import unpack_uploads as unpack_uploads
+from liftcast.services.uploads import without_folder as without_folder
 
 HYDRO_FORMATS = ("capytaine-nc", "wamit", "liftcast-npz")
 
@@ -49,46 +49,11 @@ def _read_npz(folder: Path, files: list[str], _options: dict[str, Any]) -> Hydro
     return hydro_from_bytes((folder / files[0]).read_bytes())
 
 
-READERS: dict[str, Callable[[Path, list[str], dict[str, Any]], HydroDatabase]] = {
+READERS: dict[str, Reader[HydroDatabase]] = {
     "capytaine-nc": _read_capytaine,
     "wamit": _read_wamit,
     "liftcast-npz": _read_npz,
 }
-
-
-def unpack_uploads(uploads: list[tuple[str, bytes]], folder: Path) -> list[str]:
-    """Write uploads to ``folder``; zip archives are expanded (no paths outside it)."""
-    names: list[str] = []
-    for filename, data in uploads:
-        base = Path(filename or "upload").name
-        if base.lower().endswith(".zip"):
-            try:
-                with zipfile.ZipFile(BytesIO(data)) as z:
-                    for info in z.infolist():
-                        if info.is_dir():
-                            continue
-                        inner = Path(info.filename).name
-                        (folder / inner).write_bytes(z.read(info))
-                        names.append(inner)
-            except zipfile.BadZipFile as exc:
-                raise InputError("file", f"{base}: not a valid zip archive") from exc
-        else:
-            (folder / base).write_bytes(data)
-            names.append(base)
-    if not names:
-        raise InputError("file", "no file uploaded")
-    return names
-
-
-def without_folder(exc: Exception, folder: Path) -> InputError:
-    """The reader's error as an InputError, with the temporary folder cut from paths so the
-    user sees the names of the files they uploaded."""
-    prefix = f"{folder}/"
-    if isinstance(exc, InputError):
-        return InputError(exc.field, exc.message.replace(prefix, ""),
-                          source=exc.source.replace(prefix, "") if exc.source else None)
-    field = getattr(exc, "field", None)
-    return InputError(field if isinstance(field, str) else "file", str(exc).replace(prefix, ""))
 
 
 def summarise(db: HydroDatabase) -> dict[str, Any]:
@@ -134,14 +99,10 @@ def import_hydro_dataset(
     """Read, check and store a dataset. Caller owns the transaction (commit/rollback)."""
     if fmt not in READERS:
         raise InputError("format", f"unknown hydro format {fmt!r}; one of {HYDRO_FORMATS}")
-    if session.scalars(select(HydroDataset).where(HydroDataset.name == name)).first():
+    if name_taken(session, HydroDataset, name):
         raise Conflict(f"hydro dataset {name!r} exists (datasets are immutable)")
-    with tempfile.TemporaryDirectory() as tmp:
-        files = unpack_uploads(uploads, Path(tmp))
-        try:
-            db = READERS[fmt](Path(tmp), files, dict(options or {}))
-        except (HydroDataError, ValueError, KeyError, OSError) as exc:
-            raise without_folder(exc, Path(tmp)) from exc
+    db = read_uploaded(uploads, READERS[fmt], options,
+                       (HydroDataError, ValueError, KeyError, OSError))
     checks = run_checks(db)
     archive = hydro_to_bytes(db)
     data_blob = put_blob(session, archive, "application/x-liftcast-hydro-npz")
@@ -158,13 +119,7 @@ def import_hydro_dataset(
 
 
 def get_dataset(session: Session, key: str | int) -> HydroDataset:
-    row = None
-    if is_row_id(key):
-        row = session.get(HydroDataset, int(key))
-    row = row or session.scalars(select(HydroDataset).where(HydroDataset.name == str(key))).first()
-    if row is None:
-        raise NotFound("hydro dataset", key)
-    return row
+    return get_by_id_or_name(session, HydroDataset, key, "hydro dataset")
 
 
 def load_database(session: Session, key: str | int) -> HydroDatabase:

@@ -28,7 +28,7 @@ from sqlalchemy.orm import Session
 from liftcast.core.model import StageModel
 from liftcast.core.records import LiftRecord
 from liftcast.db.blobs import get_blob, put_blob
-from liftcast.db.lookup import is_row_id
+from liftcast.db.lookup import get_by_id_or_name, name_taken
 from liftcast.db.models import LiftRecordRow
 from liftcast.errors import Conflict, InputError, NotFound
 
@@ -267,7 +267,7 @@ def import_record(
     key = name or record.name
     if not key or len(key) > 200:
         raise InputError("name", "must be 1–200 characters")
-    if session.scalars(select(LiftRecordRow).where(LiftRecordRow.name == key)).first():
+    if name_taken(session, LiftRecordRow, key):
         raise Conflict(f"lift record {key!r} exists")
     if record.wave_spectrum is None:
         LOG.info("record %r has no wave spectrum: it can be stored but not compared", key)
@@ -287,14 +287,7 @@ def import_record(
 
 def get_record(session: Session, key: str | int) -> LiftRecordRow:
     """A stored record by id or name."""
-    row = None
-    if is_row_id(key):
-        row = session.get(LiftRecordRow, int(key))
-    row = row or session.scalars(select(LiftRecordRow).where(LiftRecordRow.name == str(key))
-                                 ).first()
-    if row is None:
-        raise NotFound("lift record", key)
-    return row
+    return get_by_id_or_name(session, LiftRecordRow, key, "lift record")
 
 
 def list_records(session: Session) -> list[LiftRecordRow]:

@@ -8,23 +8,18 @@ upload is kept beside it. A failed import leaves nothing behind.
 from __future__ import annotations
 
 import json
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from liftcast.core.seastate import SeaStateSeries, to_datetime_utc
 from liftcast.db.blobs import get_blob, put_blob
-from liftcast.db.lookup import is_row_id
+from liftcast.db.lookup import get_by_id_or_name, name_taken
 from liftcast.db.models import SeaStateSet
-from liftcast.errors import Conflict, InputError, NotFound
-from liftcast.services.hydro_datasets import unpack_uploads, without_folder
-
-Reader = Callable[[Path, list[str], dict[str, Any]], SeaStateSeries]
+from liftcast.errors import Conflict, InputError
+from liftcast.services.uploads import Reader, read_uploaded
 
 
 def _forecast_json(folder: Path, files: list[str], o: dict[str, Any]) -> SeaStateSeries:
@@ -72,7 +67,7 @@ def _spt(folder: Path, files: list[str], o: dict[str, Any]) -> SeaStateSeries:
     return read_spt(paths, time_utc=o.get("time_utc"), method=o.get("method", "cos2s"))
 
 
-READERS: dict[str, Reader] = {
+READERS: dict[str, Reader[SeaStateSeries]] = {
     "forecast-json": _forecast_json,
     "forecast-csv": _forecast_csv,
     "ww3-nc": _ww3,
@@ -117,14 +112,9 @@ def import_sea_states(
     if fmt not in READERS:
         raise InputError("format", f"unknown sea-state format {fmt!r}; one of "
                          f"{', '.join(SEA_STATE_FORMATS)}")
-    if session.scalars(select(SeaStateSet).where(SeaStateSet.name == name)).first():
+    if name_taken(session, SeaStateSet, name):
         raise Conflict(f"sea-state set {name!r} exists")
-    with tempfile.TemporaryDirectory() as tmp:
-        files = unpack_uploads(uploads, Path(tmp))
-        try:
-            series = READERS[fmt](Path(tmp), files, dict(options or {}))
-        except (ValueError, KeyError, OSError) as exc:
-            raise without_folder(exc, Path(tmp)) from exc
+    series = read_uploaded(uploads, READERS[fmt], options, (ValueError, KeyError, OSError))
     blob = put_blob(session, series_to_bytes(series), "application/json")
     original = put_blob(session, uploads[0][1], "application/octet-stream") if len(
         uploads) == 1 else None
@@ -140,13 +130,7 @@ def import_sea_states(
 
 
 def get_sea_state_set(session: Session, key: str | int) -> SeaStateSet:
-    row = None
-    if is_row_id(key):
-        row = session.get(SeaStateSet, int(key))
-    row = row or session.scalars(select(SeaStateSet).where(SeaStateSet.name == str(key))).first()
-    if row is None:
-        raise NotFound("sea-state set", key)
-    return row
+    return get_by_id_or_name(session, SeaStateSet, key, "sea-state set")
 
 
 def load_series(session: Session, key: str | int) -> SeaStateSeries:

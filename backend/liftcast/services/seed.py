@@ -30,6 +30,7 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from liftcast.db.lookup import name_taken
 from liftcast.db.models import HydroDataset, Operation, SeaStateSet, StageModel, Vessel
 from liftcast.db.session import transaction
 from liftcast.services.hashing import json_sha256
@@ -159,7 +160,7 @@ def demo_operation_definition(data: Path | None = None) -> tuple[str, str, dict[
 
 def _operation(session: Session, data: Path) -> int:
     name, description, definition = demo_operation_definition(data)
-    if session.scalars(select(Operation).where(Operation.name == name)).first():
+    if name_taken(session, Operation, name):
         return 0
     session.add(Operation(name=name, description=description, definition=definition,
                           sha256=json_sha256(definition)))
@@ -170,7 +171,7 @@ def _operation(session: Session, data: Path) -> int:
 def _sea_states(session: Session, data: Path) -> int:
     from liftcast.services.sea_states import import_sea_states
 
-    if session.scalars(select(SeaStateSet).where(SeaStateSet.name == DEMO_SEA_STATES)).first():
+    if name_taken(session, SeaStateSet, DEMO_SEA_STATES):
         return 0
     path = data / "forecasts" / "demo.json"
     import_sea_states(session, name=DEMO_SEA_STATES, kind="forecast", fmt="forecast-json",
@@ -189,7 +190,7 @@ def _record(session: Session, data: Path) -> int:
     folder = data / "records" / "demo"
     if not folder.is_dir():
         return 0
-    if session.scalars(select(LiftRecordRow).where(LiftRecordRow.name == DEMO_RECORD)).first():
+    if name_taken(session, LiftRecordRow, DEMO_RECORD):
         return 0
     import_record(session, uploads=[("demo.zip", pack_folder(folder))], name=DEMO_RECORD)
     return 1

@@ -10,8 +10,9 @@ from sqlalchemy import select
 
 from liftcast.api.deps import Engineer, SessionDep, Viewer
 from liftcast.api.routes.operations import get_operation
+from liftcast.db.lookup import get_by_id
 from liftcast.db.models import Analysis, Decision
-from liftcast.errors import InputError, NotFound
+from liftcast.errors import InputError
 from liftcast.services import operability as svc
 from liftcast.services.sea_states import get_sea_state_set, load_series
 
@@ -75,9 +76,7 @@ def run_analysis(body: AnalysisRequest, session: SessionDep, who: Engineer) -> d
 @router.get("/analyses/{analysis_id}")
 def read_analysis(analysis_id: Annotated[int, Path(ge=1, le=2**53)], session: SessionDep,
                   _: Viewer) -> dict[str, Any]:
-    row = session.get(Analysis, analysis_id)
-    if row is None:
-        raise NotFound("analysis", analysis_id)
+    row = get_by_id(session, Analysis, analysis_id, "analysis")
     return {"id": row.id, "kind": row.kind, "parameters": row.parameters, "result": row.result,
             "created_at": row.created_at.isoformat(), "created_by": row.created_by}
 

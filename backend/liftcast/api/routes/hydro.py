@@ -9,7 +9,7 @@ from sqlalchemy import select
 
 from liftcast.api.deps import Admin, Engineer, SessionDep, SettingsDep, Viewer
 from liftcast.api.schemas import HydroDatasetPublic
-from liftcast.api.uploads import parse_options, read_uploads
+from liftcast.api.uploads import read_import_form
 from liftcast.db.models import HydroDataset, StageModel
 from liftcast.errors import Conflict
 from liftcast.services import hydro_datasets as svc
@@ -37,8 +37,7 @@ async def upload_dataset(
     options: Annotated[str, Form(description="reader options as a JSON object")] = "{}",
 ) -> HydroDatasetPublic:
     """Upload a dataset (Capytaine NetCDF; WAMIT .1/.3/.hst as several files or a zip)."""
-    opts = parse_options(options)
-    uploads = await read_uploads(files, settings.max_upload_bytes)
+    uploads, opts = await read_import_form(files, options, settings.max_upload_bytes)
     row = svc.import_hydro_dataset(session, name=name, fmt=format, uploads=uploads,
                                    options=opts, created_by=who.name)
     session.commit()

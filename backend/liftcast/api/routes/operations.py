@@ -7,9 +7,9 @@ from sqlalchemy import select
 
 from liftcast.api.deps import Admin, Engineer, SessionDep, Viewer
 from liftcast.api.schemas import OperationCreate, OperationPublic
-from liftcast.db.lookup import is_row_id
+from liftcast.db.lookup import get_by_id_or_name, name_taken
 from liftcast.db.models import Operation
-from liftcast.errors import Conflict, NotFound
+from liftcast.errors import Conflict
 from liftcast.services.hashing import json_sha256
 
 router = APIRouter(prefix="/operations", tags=["operations"])
@@ -21,11 +21,7 @@ def _public(o: Operation) -> OperationPublic:
 
 def get_operation(session: SessionDep, key: str) -> Operation:
     """By id (digits) or by name."""
-    row = session.get(Operation, int(key)) if is_row_id(key) else None
-    row = row or session.scalars(select(Operation).where(Operation.name == key)).first()
-    if row is None:
-        raise NotFound("operation", key)
-    return row
+    return get_by_id_or_name(session, Operation, key, "operation")
 
 
 @router.get("", response_model=list[OperationPublic])
@@ -36,7 +32,7 @@ def list_operations(session: SessionDep, _: Viewer) -> list[OperationPublic]:
 @router.post("", response_model=OperationPublic, status_code=201)
 def create_operation(body: OperationCreate, session: SessionDep, who: Engineer) -> OperationPublic:
     definition = body.model_dump(mode="json", exclude={"name", "description"})
-    if session.scalars(select(Operation).where(Operation.name == body.name)).first():
+    if name_taken(session, Operation, body.name):
         raise Conflict(f"operation {body.name!r} exists")
     row = Operation(name=body.name, description=body.description, definition=definition,
                     sha256=json_sha256(definition), created_by=who.name)

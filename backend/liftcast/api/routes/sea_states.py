@@ -10,7 +10,7 @@ from sqlalchemy import select
 
 from liftcast.api.deps import Admin, Engineer, SessionDep, SettingsDep, Viewer
 from liftcast.api.schemas import SeaStatePublic
-from liftcast.api.uploads import parse_options, read_uploads
+from liftcast.api.uploads import read_import_form
 from liftcast.db.models import Analysis, SeaStateSet
 from liftcast.errors import Conflict, InputError
 from liftcast.services import sea_states as svc
@@ -43,8 +43,7 @@ async def upload_sea_states(
     options: Annotated[str, Form(description="reader options as a JSON object")] = "{}",
 ) -> SeaStatePublic:
     """Upload a forecast (JSON, CSV, WAVEWATCH III NetCDF) or buoy spectra (NDBC, SPT)."""
-    opts = parse_options(options)
-    uploads = await read_uploads(files, settings.max_upload_bytes)
+    uploads, opts = await read_import_form(files, options, settings.max_upload_bytes)
     row = svc.import_sea_states(session, name=name, kind=kind, fmt=format, uploads=uploads,
                                 options=opts, created_by=who.name)
     session.commit()

@@ -9,8 +9,9 @@ from sqlalchemy import select
 
 from liftcast.api.deps import Admin, Engineer, SessionDep, Viewer
 from liftcast.api.schemas import VesselCreate, VesselPublic
+from liftcast.db.lookup import get_by_id, name_taken
 from liftcast.db.models import Vessel
-from liftcast.errors import Conflict, NotFound
+from liftcast.errors import Conflict
 
 RowId = Annotated[int, Path(ge=1, le=2**53, description="row id")]
 
@@ -28,7 +29,7 @@ def list_vessels(session: SessionDep, _: Viewer) -> list[VesselPublic]:
 
 @router.post("", response_model=VesselPublic, status_code=201)
 def create_vessel(body: VesselCreate, session: SessionDep, who: Engineer) -> VesselPublic:
-    if session.scalars(select(Vessel).where(Vessel.name == body.name)).first():
+    if name_taken(session, Vessel, body.name):
         raise Conflict(f"vessel {body.name!r} exists")
     v = Vessel(name=body.name, description=body.description, created_by=who.name)
     session.add(v)
@@ -38,16 +39,10 @@ def create_vessel(body: VesselCreate, session: SessionDep, who: Engineer) -> Ves
 
 @router.get("/{vessel_id}", response_model=VesselPublic)
 def get_vessel(vessel_id: RowId, session: SessionDep, _: Viewer) -> VesselPublic:
-    v = session.get(Vessel, vessel_id)
-    if v is None:
-        raise NotFound("vessel", vessel_id)
-    return _public(v)
+    return _public(get_by_id(session, Vessel, vessel_id, "vessel"))
 
 
 @router.delete("/{vessel_id}", status_code=204)
 def delete_vessel(vessel_id: RowId, session: SessionDep, _: Admin) -> None:
-    v = session.get(Vessel, vessel_id)
-    if v is None:
-        raise NotFound("vessel", vessel_id)
-    session.delete(v)
+    session.delete(get_by_id(session, Vessel, vessel_id, "vessel"))
     session.commit()

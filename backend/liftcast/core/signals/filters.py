@@ -102,6 +102,25 @@ def band_rad_s(
     return lo, hi
 
 
+def _signal_and_band(
+    x: npt.ArrayLike,
+    fs: float,
+    *,
+    f_low_hz: float | None,
+    f_high_hz: float | None,
+    omega_low: float | None,
+    omega_high: float | None,
+) -> tuple[FloatArray, float, float | None, float | None]:
+    """The checked arguments of a band-pass: ``(samples, fs [Hz], omega_low, omega_high)``,
+    edges in rad/s as :func:`band_rad_s` resolves them."""
+    arr = as_signal(x)
+    fs = check_rate(fs)
+    lo, hi = band_rad_s(
+        fs, f_low_hz=f_low_hz, f_high_hz=f_high_hz, omega_low=omega_low, omega_high=omega_high
+    )
+    return arr, fs, lo, hi
+
+
 # -- detrending --------------------------------------------------------------------------
 
 
@@ -238,10 +257,8 @@ def bandpass_fft(
     -------
     The filtered samples, same shape and unit as ``x`` (zero phase).
     """
-    arr = as_signal(x)
-    fs = check_rate(fs)
-    lo, hi = band_rad_s(
-        fs, f_low_hz=f_low_hz, f_high_hz=f_high_hz, omega_low=omega_low, omega_high=omega_high
+    arr, fs, lo, hi = _signal_and_band(
+        x, fs, f_low_hz=f_low_hz, f_high_hz=f_high_hz, omega_low=omega_low, omega_high=omega_high
     )
     return apply_spectral_gain(
         arr,
@@ -297,10 +314,8 @@ def bandpass_iir(
     order : Butterworth order of the single pass.
     axis : time axis.
     """
-    arr = as_signal(x)
-    fs = check_rate(fs)
-    lo, hi = band_rad_s(
-        fs, f_low_hz=f_low_hz, f_high_hz=f_high_hz, omega_low=omega_low, omega_high=omega_high
+    arr, fs, lo, hi = _signal_and_band(
+        x, fs, f_low_hz=f_low_hz, f_high_hz=f_high_hz, omega_low=omega_low, omega_high=omega_high
     )
     if lo is None and hi is None:
         return arr.copy()

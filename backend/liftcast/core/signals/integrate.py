@@ -53,6 +53,31 @@ def _order(n: int) -> int:
     return n
 
 
+def _integration_args(
+    x: npt.ArrayLike,
+    fs: float,
+    n: int,
+    f_highpass_hz: float | None,
+    omega_highpass: float | None,
+    *,
+    caller: str,
+    why: str,
+) -> tuple[FloatArray, float, int, float]:
+    """The checked arguments of an integration: ``(samples, fs [Hz], n, high-pass [rad/s])``.
+
+    The high-pass is required; without one the error names ``caller`` and says ``why``.
+    """
+    arr = as_signal(x)
+    fs = check_rate(fs)
+    n = _order(n)
+    w_hp = edge_rad_s(f_highpass_hz, omega_highpass, "highpass")
+    if w_hp is None:
+        raise SignalError(
+            f"{caller} needs a high-pass (omega_highpass [rad/s] or f_highpass_hz [Hz]) {why}"
+        )
+    return arr, fs, n, w_hp
+
+
 def integrate_fd(
     x: npt.ArrayLike,
     fs: float,
@@ -92,15 +117,10 @@ def integrate_fd(
     -------
     The integrated signal (e.g. m/s or m), same shape as ``x``, zero mean.
     """
-    arr = as_signal(x)
-    fs = check_rate(fs)
-    n = _order(n)
-    w_hp = edge_rad_s(f_highpass_hz, omega_highpass, "highpass")
-    if w_hp is None:
-        raise SignalError(
-            "integrate_fd needs a high-pass (omega_highpass [rad/s] or f_highpass_hz [Hz]) "
-            "below the wave band; dividing by (iω)^n is unbounded at ω = 0"
-        )
+    arr, fs, n, w_hp = _integration_args(
+        x, fs, n, f_highpass_hz, omega_highpass, caller="integrate_fd",
+        why="below the wave band; dividing by (iω)^n is unbounded at ω = 0",
+    )
     w_lp = edge_rad_s(f_lowpass_hz, omega_lowpass, "lowpass")
     if w_lp is not None and w_lp <= w_hp:
         raise SignalError(f"lowpass {w_lp:.6g} rad/s must be above highpass {w_hp:.6g} rad/s")
@@ -169,16 +189,10 @@ def integrate_td(
     order : Butterworth order of the high-pass.
     axis : time axis.
     """
-    arr = as_signal(x)
-    fs = check_rate(fs)
-    n = _order(n)
-    w_hp = edge_rad_s(f_highpass_hz, omega_highpass, "highpass")
-    if w_hp is None:
-        raise SignalError(
-            "integrate_td needs a high-pass (omega_highpass [rad/s] or f_highpass_hz [Hz]) "
-            "to remove the unknown initial value and drift"
-        )
-    y = arr
+    y, fs, n, w_hp = _integration_args(
+        x, fs, n, f_highpass_hz, omega_highpass, caller="integrate_td",
+        why="to remove the unknown initial value and drift",
+    )
     for _ in range(n):
         y = cumulative_integral(y, 1.0 / fs, method=method, axis=axis)
         y = bandpass_iir(y, fs, omega_low=w_hp, order=order, axis=axis)

@@ -150,25 +150,28 @@ def sensor_rotation(
     return r0 @ rotation_matrix(angles)
 
 
-def local_to_global(vectors: npt.ArrayLike, rotation: npt.ArrayLike) -> FloatArray:
-    """``R @ v`` for every time step: vectors ``(..., 3)``, rotation ``(..., 3, 3)``."""
+def _vectors_and_rotation(
+    vectors: npt.ArrayLike, rotation: npt.ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """Checked ``(vectors (..., 3), rotation (..., 3, 3))`` of a frame change."""
     v = as_signal(vectors, "vectors")
     r = as_signal(rotation, "rotation")
     if v.shape[-1] != 3 or r.shape[-2:] != (3, 3):
         raise SignalError(
             f"need vectors (..., 3) and rotation (..., 3, 3), got {v.shape}, {r.shape}"
         )
+    return v, r
+
+
+def local_to_global(vectors: npt.ArrayLike, rotation: npt.ArrayLike) -> FloatArray:
+    """``R @ v`` for every time step: vectors ``(..., 3)``, rotation ``(..., 3, 3)``."""
+    v, r = _vectors_and_rotation(vectors, rotation)
     return np.einsum("...ij,...j->...i", r, v)
 
 
 def global_to_local(vectors: npt.ArrayLike, rotation: npt.ArrayLike) -> FloatArray:
     """``Rᵀ @ v`` for every time step (inverse of :func:`local_to_global`)."""
-    v = as_signal(vectors, "vectors")
-    r = as_signal(rotation, "rotation")
-    if v.shape[-1] != 3 or r.shape[-2:] != (3, 3):
-        raise SignalError(
-            f"need vectors (..., 3) and rotation (..., 3, 3), got {v.shape}, {r.shape}"
-        )
+    v, r = _vectors_and_rotation(vectors, rotation)
     return np.einsum("...ji,...j->...i", r, v)
 
 

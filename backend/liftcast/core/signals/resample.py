@@ -239,10 +239,13 @@ def resample_to_common(
         gaps = np.array([[tv[a - 1], tv[a]] for a, _ in segs[1:]], dtype=float).reshape(-1, 2)
         for a, b in segs:
             ts, vs = tv[a:b], vv[a:b]
-            inside = (grid >= ts[0]) & (grid <= ts[-1])
+            # The grid's end points are sums of floats: allow them a rounding error
+            # past the segment's ends and evaluate them at the ends.
+            tol = 1e-6 / rate
+            inside = (grid >= ts[0] - tol) & (grid <= ts[-1] + tol)
             if not np.any(inside):
                 continue
-            g = grid[inside]
+            g = np.clip(grid[inside], ts[0], ts[-1])
             if b - a == 1:
                 vals = np.full(g.size, vs[0])
             elif method == "linear" or b - a < 4:

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -125,6 +125,39 @@ def _check_unit(unit: str) -> None:
         raise SignalError(f"unit must be 'rad/s' or 'Hz', got {unit!r}")
 
 
+def _check_confidence(confidence: float) -> None:
+    if not 0.0 < confidence < 1.0:
+        raise SignalError(f"confidence must be in (0, 1), got {confidence!r}")
+
+
+def _welch_setup(
+    n: int,
+    fs: float,
+    *,
+    nperseg: int,
+    overlap: float,
+    window: str | tuple | npt.ArrayLike,
+    unit: Unit,
+    detrend: Detrend,
+    axis: int,
+) -> tuple[WelchSetup, dict[str, Any]]:
+    """Check the arguments every Welch estimate shares (unit, segmenting) for a record of
+    ``n`` samples at ``fs`` [Hz]; the segmenting and the keyword arguments of
+    ``scipy.signal.welch``/``csd`` (density scaling) that go with it."""
+    _check_unit(unit)
+    setup = _setup(n, nperseg=nperseg, overlap=overlap, window=window)
+    kwargs: dict[str, Any] = dict(
+        fs=fs,
+        window=window if isinstance(window, str | tuple) else np.asarray(window),
+        nperseg=setup.nperseg,
+        noverlap=setup.noverlap,
+        detrend=detrend if detrend is not None else False,
+        scaling="density",
+        axis=axis,
+    )
+    return setup, kwargs
+
+
 def _to_unit(freq_hz: FloatArray, density_hz: npt.NDArray, unit: Unit):
     if unit == "Hz":
         return freq_hz, density_hz
@@ -133,8 +166,7 @@ def _to_unit(freq_hz: FloatArray, density_hz: npt.NDArray, unit: Unit):
 
 def chi2_interval(dof: float, confidence: float) -> tuple[float, float]:
     """Multipliers ``(lo, hi)`` so that ``[lo·Ŝ, hi·Ŝ]`` is the χ² confidence interval."""
-    if not 0.0 < confidence < 1.0:
-        raise SignalError(f"confidence must be in (0, 1), got {confidence!r}")
+    _check_confidence(confidence)
     a = 1.0 - confidence
     return float(dof / st.chi2.ppf(1.0 - a / 2.0, dof)), float(dof / st.chi2.ppf(a / 2.0, dof))
 
@@ -214,18 +246,9 @@ def welch_psd(
     """
     xa = as_signal(x)
     fs = check_rate(fs)
-    _check_unit(unit)
-    setup = _setup(xa.shape[axis], nperseg=nperseg, overlap=overlap, window=window)
-    f, p = ss.welch(
-        xa,
-        fs=fs,
-        window=window if isinstance(window, str | tuple) else np.asarray(window),
-        nperseg=setup.nperseg,
-        noverlap=setup.noverlap,
-        detrend=detrend if detrend is not None else False,
-        scaling="density",
-        axis=axis,
-    )
+    setup, kw = _welch_setup(xa.shape[axis], fs, nperseg=nperseg, overlap=overlap,
+                             window=window, unit=unit, detrend=detrend, axis=axis)
+    f, p = ss.welch(xa, **kw)
     if axis not in (-1, xa.ndim - 1):
         p = np.moveaxis(p, axis, -1)
     freq, dens = _to_unit(f, p, unit)
@@ -279,18 +302,8 @@ def cross_spectrum(
     length (extra axes broadcast).
     """
     xa, ya, fs = _prep_pair(x, y, fs, axis)
-    _check_unit(unit)
-    setup = _setup(xa.shape[axis], nperseg=nperseg, overlap=overlap, window=window)
-    win = window if isinstance(window, str | tuple) else np.asarray(window)
-    kw = dict(
-        fs=fs,
-        window=win,
-        nperseg=setup.nperseg,
-        noverlap=setup.noverlap,
-        detrend=detrend if detrend is not None else False,
-        scaling="density",
-        axis=axis,
-    )
+    setup, kw = _welch_setup(xa.shape[axis], fs, nperseg=nperseg, overlap=overlap,
+                             window=window, unit=unit, detrend=detrend, axis=axis)
     f, pxy = ss.csd(xa, ya, **kw)
     _, pxx = ss.welch(xa, **kw)
     _, pyy = ss.welch(ya, **kw)
@@ -410,8 +423,7 @@ def h1_transfer(
         detrend=detrend,
         axis=axis,
     )
-    if not 0.0 < confidence < 1.0:
-        raise SignalError(f"confidence must be in (0, 1), got {confidence!r}")
+    _check_confidence(confidence)
     with np.errstate(invalid="ignore", divide="ignore"):
         h = np.where(cs.gxx > 0, cs.gxy / cs.gxx, 0.0)
     g2 = cs.coherence
