@@ -678,7 +678,12 @@ def body_viscous_damping(model: StageModel, body: str, dof: str, *,
 def _floating_critical(model: StageModel, body: str, idx: int,
                        hydro: Mapping[str, HydroDatabase],
                        motions: Mapping[str, DisplacementRAO]) -> float:
-    """Critical damping ``2√(C (M + A(ω_n)))`` of one dof of a floating body."""
+    """Critical damping ``2√(C (M + A(ω_n)))`` of one dof of a floating body.
+
+    ``C`` is the dof's restoring against the earth: hydrostatics, moorings and the
+    tension (geometric) terms. The connectors' axial stiffness is left out: it ties the
+    body to the booms and loads that ride along in its heave/roll/pitch mode, so it is
+    no restoring of that mode (a steep boom suspension would otherwise double C33)."""
     from liftcast.core.assembly import assemble
 
     b = model.body(body)
@@ -690,7 +695,8 @@ def _floating_critical(model: StageModel, body: str, idx: int,
     for _ in range(6):
         system = assemble(model, hydro, omega=[w], motions=motions)
         s = system.layout.start(body) + idx
-        c = float(system.stiffness[s, s])
+        ops = system.connector_operator[:, s]
+        c = float(system.stiffness[s, s] - np.sum(system.connector_stiffness * ops**2))
         a = system.added_mass
         m = float(system.mass[s, s] + (a[0, s, s] if a is not None else 0.0))
         if not (c > 0 and m > 0):
