@@ -48,11 +48,17 @@ def test_demo_compare_answers_and_locates_the_hidden_effect(seeded: str) -> None
     out = json.loads(r.stdout)
     assert out["significant"] is True, "the demo record hides an effect"
     assert out["channels"], "per-channel comparison"
-    # the hidden effect is a clock offset of the topsides sensor (s1): every significant gap
-    # is a phase error on a pair that involves it
+    # The hidden effect is a clock offset of the topsides sensor (s1): every significant gap
+    # involves it, and in the wave band they are phase errors only. Above the simulated sea
+    # (components up to 1.4 rad/s) the simulator's geometric nonlinearity drives the block's
+    # fore-aft swing (1.49 rad/s, 0.04 % damping) at twice the wave frequencies; it shows
+    # in the topsides' angles, and a linear model cannot have it (docs/formats.md).
     gaps = out["significant_gaps"]
     assert gaps and all("s1_" in g["what"] for g in gaps)
-    assert {g["metric"] for g in gaps} == {"phase_error_rad"}
+    in_waves = [g for g in gaps if g["band"].startswith("wave")]
+    assert in_waves and {g["metric"] for g in in_waves} == {"phase_error_rad"}
+    assert all(g["band"] == "high" and g["what"].startswith("s1_rot")
+               for g in gaps if g["metric"] != "phase_error_rad")
 
 
 def test_demo_calibrate_names_the_hidden_effect_and_stores_a_version(seeded: str) -> None:
