@@ -68,3 +68,27 @@ def test_shipped_demo_forecast_uploads(client, keys) -> None:
     r = _upload(client, keys["engineer"], "demo", DEMO.read_bytes())
     assert r.status_code == 201, r.text
     assert r.json()["summary"]["n_steps"] == 81
+
+
+def test_swan_spectral_file_uploads_and_bad_options_are_named(client, keys, tmp_path) -> None:
+    """A SWAN ASCII file (here written by Liftcast's writer from the demo forecast's first
+    steps) uploads as 2-D spectra with the forecast's Hs; an option of the wrong type is a
+    422 naming it, and nothing is stored."""
+    from liftcast.io.forecast_json import read_forecast_json
+    from liftcast.io.swan_spec import write_swan_spec
+
+    series = read_forecast_json(DEMO)
+    path = tmp_path / "demo.spec"
+    write_swan_spec(series, path, omega=np.linspace(0.2, 2.5, 60),
+                    direction=np.deg2rad(np.arange(0.0, 360.0, 10.0)))
+    r = _upload(client, keys["engineer"], "swan", path.read_bytes(), fmt="swan-spec",
+                filename="demo.spec")
+    assert r.status_code == 201, r.text
+    hs = np.array(client.get("/api/v1/sea-states/swan/series").json()["hs_m"])
+    np.testing.assert_allclose(hs, series.hs(), rtol=0.03)
+    r = client.post("/api/v1/sea-states", headers=auth(keys["engineer"]),
+                    data={"name": "swan2", "format": "swan-spec", "kind": "forecast",
+                          "options": json.dumps({"rho": "heavy"})},
+                    files={"files": ("demo.spec", path.read_bytes(), "text/plain")})
+    assert r.status_code == 422 and r.json()["errors"][0]["field"] == "options.rho"
+    assert client.get("/api/v1/sea-states/swan2").status_code == 404

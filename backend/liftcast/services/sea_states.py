@@ -67,12 +67,44 @@ def _spt(folder: Path, files: list[str], o: dict[str, Any]) -> SeaStateSeries:
     return read_spt(paths, time_utc=o.get("time_utc"), method=o.get("method", "cos2s"))
 
 
+def _option(o: dict[str, Any], key: str, kinds: tuple[type, ...], what: str) -> Any:
+    """``o[key]`` if it is one of ``kinds`` (bool excluded), else an error naming it."""
+    value = o[key]
+    if isinstance(value, bool) or not isinstance(value, kinds):
+        raise InputError(f"options.{key}", f"must be {what}, got {value!r}")
+    return value
+
+
+def _swan(folder: Path, files: list[str], o: dict[str, Any]) -> SeaStateSeries:
+    from liftcast.io.swan_spec import read_swan_spec
+
+    kw: dict[str, Any] = {}
+    if "location" in o:
+        kw["location"] = _option(o, "location", (int, str, list), "an index, 'x,y' or [x, y]")
+    if "time_utc" in o:
+        kw["time_utc"] = _option(o, "time_utc", (str,), "an ISO 8601 UTC time")
+    if "rho" in o:
+        kw["rho"] = float(_option(o, "rho", (int, float), "a density in kg/m^3"))
+    if "method" in o:
+        kw["method"] = _option(o, "method", (str,), "'cos2s' or another spreading method")
+    return read_swan_spec(folder / files[0], **kw)
+
+
+def _octopus(folder: Path, files: list[str], o: dict[str, Any]) -> SeaStateSeries:
+    from liftcast.io.octopus import read_octopus
+
+    site = _option(o, "site", (int,), "a 0-based site index") if "site" in o else None
+    return read_octopus(folder / files[0], site=site)
+
+
 READERS: dict[str, Reader[SeaStateSeries]] = {
     "forecast-json": _forecast_json,
     "forecast-csv": _forecast_csv,
     "ww3-nc": _ww3,
     "ndbc": _ndbc,
     "datawell-spt": _spt,
+    "swan-spec": _swan,
+    "octopus": _octopus,
 }
 SEA_STATE_FORMATS = tuple(READERS)
 

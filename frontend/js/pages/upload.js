@@ -5,9 +5,10 @@ import { el, fmt, fmtTime, note, spinner } from "../ui.js";
 
 const FORMS = [
   { id: "forecast", title: "Forecast", path: "/sea-states", hidden: { kind: "forecast" },
-    formats: ["forecast-json", "forecast-csv", "ww3-nc"], multiple: false, accept: ".json,.csv,.nc,.zip",
-    help: "Liftcast forecast JSON or CSV (docs/formats.md), or WAVEWATCH III point spectra (NetCDF).",
-    optionsHint: '{} — for WAVEWATCH III files with several stations: {"station": "name"}' },
+    formats: ["forecast-json", "forecast-csv", "ww3-nc", "swan-spec", "octopus"], multiple: false,
+    accept: ".json,.csv,.nc,.zip,.spec,.spc,.sp2,.sp1,.oct,.gz",
+    help: "Liftcast forecast JSON or CSV (docs/formats.md), WAVEWATCH III point spectra (NetCDF), SWAN spectral ASCII or Octopus spectra.",
+    optionsHint: '{} — several stations or locations: {"station": "name"} (WW3), {"location": 0} (SWAN), {"site": 0} (Octopus)' },
   { id: "buoy", title: "Buoy spectra", path: "/sea-states", hidden: { kind: "buoy" },
     formats: ["ndbc", "datawell-spt"], multiple: true, accept: ".txt,.spt,.zip,.data_spec,.swden,.swdir,.swdir2,.swr1,.swr2",
     help: "NDBC spectral files (.data_spec or .swden with .swdir/.swdir2/.swr1/.swr2) or Datawell SPT files; several files or one zip.",
@@ -161,7 +162,7 @@ export async function render(main) {
   for (const spec of FORMS) {
     let formats = spec.formats;
     if (formats && spec.path === "/sea-states" && seaFormats) {
-      const others = spec.id === "forecast" ? ["ndbc", "datawell-spt"] : ["forecast-json", "forecast-csv", "ww3-nc"];
+      const others = spec.id === "forecast" ? ["ndbc", "datawell-spt"] : ["forecast-json", "forecast-csv", "ww3-nc", "swan-spec", "octopus"];
       // Keep the server's formats (new ones included), the family of this form first.
       formats = [...formats.filter((f) => seaFormats.includes(f)), ...seaFormats.filter((f) => !formats.includes(f) && !others.includes(f))];
     }
