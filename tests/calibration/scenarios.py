@@ -46,6 +46,7 @@ from tests.sim.crane_sim import (
     simulate,
     thesis_sb_free_hanging,
     with_extra_damping,
+    with_reduced_restoring,
 )
 from tests.sim.model_from_sim import model_from_sim, rao_table, record_from_sim, sim_wave_spectrum
 
@@ -77,6 +78,8 @@ class Scenario:
     hidden : keyword arguments of :class:`~tests.sim.crane_sim.HiddenEffects` (a vessel
         RAO modifier is given by ``vessel_damping``).
     vessel_damping : ``(dof, natural period s, ζ₀, ζ_extra)`` hidden extra vessel damping.
+    vessel_restoring : ``(dof, natural period s, ζ, fraction)`` hidden loss of a vessel
+        dof's restoring (free surfaces).
     roll : ``(T_n, ζ)`` of the vessel's roll resonance.
     truth : expected fitted values (parameter name → value) for the assertions.
     variant : expected variant (sensor, connector group, ``body.dof``, direction) or "".
@@ -97,6 +100,7 @@ class Scenario:
     seed: int = 1
     hidden: dict[str, Any] = field(default_factory=dict)
     vessel_damping: tuple[int, float, float, float] | None = None
+    vessel_restoring: tuple[int, float, float, float] | None = None
     roll: tuple[float, float] = (40.0, 0.05)
     truth: dict[str, float] = field(default_factory=dict)
     variant: str = ""
@@ -205,6 +209,14 @@ def hidden_effects(sc: Scenario) -> HiddenEffects:
                                       zeta_extra=zx)
 
         kw["vessel_rao_modifier"] = modifier
+    if sc.vessel_restoring is not None:
+        dof_r, period_r, zeta_r, frac = sc.vessel_restoring
+
+        def reduced(rao: crane_sim.RAOFunction) -> crane_sim.RAOFunction:
+            return with_reduced_restoring(rao, dof=dof_r, natural_period=period_r,
+                                          zeta=zeta_r, fraction=frac)
+
+        kw["vessel_rao_modifier"] = reduced
     return HiddenEffects(**kw)
 
 
@@ -321,6 +333,15 @@ SCENARIOS: tuple[Scenario, ...] = (
              seed=62, roll=(14.0, 0.05), vessel_damping=(3, 14.0, 0.05, 0.06),
              truth={"damping_fraction_critical": 0.06}, variant="vessel.roll",
              affected=("tip_y", "mru_x")),
+    # Lost roll restoring of the vessel (free surfaces; prescribed vessel: RAO modified).
+    Scenario("vessel_roll_free_surface", "body_restoring", hs=0.8, tp=14.0, beta_deg=120.0,
+             seed=91, roll=(14.0, 0.05), vessel_restoring=(3, 14.0, 0.05, 0.3),
+             truth={"restoring_reduction": 0.3}, variant="vessel.roll",
+             affected=("tip_y", "mru_x")),
+    Scenario("vessel_roll_gm_loss_long_swell", "body_restoring", hs=1.0, tp=18.0,
+             beta_deg=100.0, seed=92, roll=(16.0, 0.04),
+             vessel_restoring=(3, 16.0, 0.04, 0.2), truth={"restoring_reduction": 0.2},
+             variant="vessel.roll", affected=("tip_y", "mru_x")),
     # Tugger lines on the topsides.
     Scenario("tugger_surge", "lift_object_restraint", hs=0.8, tp=10.0, beta_deg=170.0,
              seed=71, hidden={"tuggers": [{"name": "tug_x", "load_point": _COG,

@@ -427,6 +427,33 @@ def with_extra_damping(
     return fn
 
 
+def with_reduced_restoring(
+    rao: RAOFunction, *, dof: int, natural_period: float, zeta: float, fraction: float
+) -> RAOFunction:
+    """Hidden effect: a fraction of one vessel dof's restoring is lost (free surfaces of
+    ballast water in roll or pitch, a higher CoG).
+
+    As a 1-DoF oscillator of natural period ``natural_period`` [s] and damping ratio
+    ``zeta`` the RAO is ``F / (C − ω²M + iωB)``; losing ``fraction`` of ``C`` with ``F``,
+    ``M`` and ``B`` unchanged multiplies it by ``D₀ / D₁``, ``D₀ = 1 − r² + 2iζr``,
+    ``D₁ = 1 − fraction − r² + 2iζr``: the resonance moves to ``T / √(1 − fraction)``.
+    """
+    if dof not in range(6):
+        raise SimError(f"dof must be 0..5, got {dof}")
+    if not 0.0 <= fraction < 1.0:
+        raise SimError(f"fraction must be in [0, 1), got {fraction}")
+
+    def fn(omega: FloatArray, beta: FloatArray) -> ComplexArray:
+        out = np.array(rao(omega, beta), dtype=complex)
+        r = np.asarray(omega) * natural_period / TWO_PI
+        d0 = 1.0 - r**2 + 2j * zeta * r
+        d1 = 1.0 - fraction - r**2 + 2j * zeta * r
+        out[:, dof] *= d0 / d1
+        return out
+
+    return fn
+
+
 # =========================================================================================
 # System description
 # =========================================================================================

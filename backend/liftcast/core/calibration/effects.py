@@ -14,6 +14,11 @@ the author could not tell apart by hand):
 ``body_viscous_damping``   linear(ised) viscous damping in heave, roll or pitch of a floating
                            body (added to B) or of a prescribed body (its RAO is modified as a
                            1-DoF oscillator, ``D(ζ₀)/D(ζ₀ + ζ)``, ``D = 1 − r² + 2iζr``).
+``body_restoring``         loss of roll or pitch restoring of a floating body (free surfaces
+                           of ballast water, a higher CoG; thesis §7.4.3: measured barge roll
+                           twice the modelled), a fraction ``f`` of ``C``: the resonance
+                           moves to ``T/√(1 − f)``. Prescribed body: its RAO × ``D₀/D₁``,
+                           ``D₁ = 1 − f − r² + 2iζr``.
 ``sensor_time_offset``     a clock offset τ of one sensor against the others: its channels
                            × ``e^{−iωτ}`` (τ > 0: time stamps late, the signal appears to lag).
 ``load_cell_transfer``     the load pin does not read the hook load: gain ``g`` and a
@@ -62,11 +67,11 @@ FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
 
 EFFECT_NAMES: tuple[str, ...] = (
-    "connector_damping", "connector_stiffness", "body_viscous_damping",
+    "connector_damping", "connector_stiffness", "body_viscous_damping", "body_restoring",
     "sensor_time_offset", "load_cell_transfer", "lift_object_restraint", "none",
 )
 MODEL_EFFECTS = frozenset({"connector_damping", "connector_stiffness", "body_viscous_damping",
-                           "lift_object_restraint"})
+                           "body_restoring", "lift_object_restraint"})
 #: Plausible Young's modulus of steel wire rope and grommets [Pa] (thesis §6.2.3: 70–135
 #: GPa for hoist wire; softer when lightly loaded; a steel rod is 210 GPa).
 ROPE_MODULUS_BOUNDS: tuple[float, float] = (20e9, 210e9)
@@ -78,6 +83,9 @@ ASSUMED_ROPE_MODULUS = 100e9
 CONNECTOR_DAMPING_BOUNDS = (1e-4, 5.0)
 #: Extra viscous body damping bounds, fraction of critical of the dof.
 BODY_DAMPING_BOUNDS = (1e-3, 1.0)
+#: Lost fraction of a roll/pitch restoring: from a trace to most of it (free surfaces of
+#: slack ballast tanks can take a barge's GM close to zero).
+RESTORING_LOSS_BOUNDS = (5e-3, 0.9)
 #: Largest sensor clock offset considered [s].
 MAX_TIME_OFFSET = 10.0
 LOAD_CELL_GAIN_BOUNDS = (0.01, 3.0)
@@ -608,36 +616,15 @@ def body_viscous_damping(model: StageModel, body: str, dof: str, *,
                          "critical")
     motions = dict(motions or {})
     if b.kind == "prescribed":
-        rao = _resolve_rao(model, b, motions)
-        res = resonance or _dof_resonance(rao, idx)
-        if res is None:
-            raise EffectError(f"body_viscous_damping[{body}.{dof}]: the motion RAO shows no "
-                              f"{dof} resonance to damp")
+        res = _prescribed_resonance(model, b, idx, motions, resonance, "body_viscous_damping",
+                                    "damp")
 
-        def modified(r: DisplacementRAO, zeta: float) -> DisplacementRAO:
-            x = r.omega / res.omega_n
-            d0 = 1.0 - x**2 + 2j * res.zeta * x
-            d1 = 1.0 - x**2 + 2j * (res.zeta + zeta) * x
-            vals = r.values.copy()
-            vals[:, :, idx] *= (d0 / d1)[:, None]
-            return replace(r, values=vals)
+        def factor(w: FloatArray, zeta: float) -> ComplexArray:
+            x = w / res.omega_n
+            return np.asarray((1.0 - x**2 + 2j * res.zeta * x)
+                              / (1.0 - x**2 + 2j * (res.zeta + zeta) * x), dtype=complex)
 
-        def apply(state: ForwardState, v: Mapping[str, float]) -> ForwardState:
-            zeta = float(v[spec.name])
-            body_now = state.model.body(body)
-            assert body_now.motion is not None
-            src = body_now.motion.rao
-            if isinstance(src, DisplacementRAO):
-                # Every body driven by this RAO (a vessel and its crane tip) moves with it.
-                new_rao = modified(src, zeta)
-                bodies = tuple(
-                    replace(x, motion=PrescribedMotion(new_rao, x.motion.placement))
-                    if x.motion is not None and x.motion.rao is src else x
-                    for x in state.model.bodies)
-                return replace(state, model=replace(state.model, bodies=bodies))
-            mots = dict(state.motions)
-            mots[src] = modified(_resolve_rao(state.model, body_now, state.motions), zeta)
-            return replace(state, motions=mots)
+        apply = _prescribed_dof_change(body, idx, spec.name, factor)
 
         def describe(v: Mapping[str, float]) -> dict[str, Any]:
             return {"body": body, "dof": dof, "natural_period_s": 2 * math.pi / res.omega_n,
@@ -647,7 +634,8 @@ def body_viscous_damping(model: StageModel, body: str, dof: str, *,
         targets = {"body": body, "dof": dof, "natural_period_s": 2 * math.pi / res.omega_n,
                    "nominal_damping_fraction_critical": res.zeta}
     elif b.kind == "floating":
-        crit = _floating_critical(model, body, idx, hydro or {}, motions)
+        c, m = _floating_restoring(model, body, idx, hydro or {}, motions)
+        crit = 2.0 * math.sqrt(c * m)
 
         def apply(state: ForwardState, v: Mapping[str, float]) -> ForwardState:
             zeta = float(v[spec.name])
@@ -675,10 +663,52 @@ def body_viscous_damping(model: StageModel, body: str, dof: str, *,
         targets, apply, describe, {spec.name: 0.05}, {spec.name: spec.lower})
 
 
-def _floating_critical(model: StageModel, body: str, idx: int,
-                       hydro: Mapping[str, HydroDatabase],
-                       motions: Mapping[str, DisplacementRAO]) -> float:
-    """Critical damping ``2√(C (M + A(ω_n)))`` of one dof of a floating body.
+def _prescribed_resonance(model: StageModel, b: RigidBody, idx: int,
+                          motions: Mapping[str, DisplacementRAO], given: Resonance | None,
+                          effect: str, verb: str) -> Resonance:
+    """The resonance of a prescribed body's dof: ``given`` or estimated from its RAO."""
+    res = given or _dof_resonance(_resolve_rao(model, b, motions), idx)
+    if res is None:
+        raise EffectError(f"{effect}[{b.name}.{DOF_NAMES[idx]}]: the motion RAO shows no "
+                          f"{DOF_NAMES[idx]} resonance to {verb}")
+    return res
+
+
+def _prescribed_dof_change(body: str, idx: int, name: str,
+                           factor: Callable[[FloatArray, float], ComplexArray]
+                           ) -> Callable[[ForwardState, Mapping[str, float]], ForwardState]:
+    """``apply`` of an effect that multiplies one dof of a prescribed body's RAO by
+    ``factor(ω, parameter)``."""
+
+    def modified(r: DisplacementRAO, value: float) -> DisplacementRAO:
+        vals = r.values.copy()
+        vals[:, :, idx] *= factor(r.omega, value)[:, None]
+        return replace(r, values=vals)
+
+    def apply(state: ForwardState, v: Mapping[str, float]) -> ForwardState:
+        value = float(v[name])
+        body_now = state.model.body(body)
+        assert body_now.motion is not None
+        src = body_now.motion.rao
+        if isinstance(src, DisplacementRAO):
+            # Every body driven by this RAO (a vessel and its crane tip) moves with it.
+            new_rao = modified(src, value)
+            bodies = tuple(
+                replace(x, motion=PrescribedMotion(new_rao, x.motion.placement))
+                if x.motion is not None and x.motion.rao is src else x
+                for x in state.model.bodies)
+            return replace(state, model=replace(state.model, bodies=bodies))
+        mots = dict(state.motions)
+        mots[src] = modified(_resolve_rao(state.model, body_now, state.motions), value)
+        return replace(state, motions=mots)
+
+    return apply
+
+
+def _floating_restoring(model: StageModel, body: str, idx: int,
+                        hydro: Mapping[str, HydroDatabase],
+                        motions: Mapping[str, DisplacementRAO]) -> tuple[float, float]:
+    """Restoring ``C`` and inertia ``M + A(ω_n)`` of one dof of a floating body (SI).
 
     ``C`` is the dof's restoring against the earth: hydrostatics, moorings and the
     tension (geometric) terms. The connectors' axial stiffness is left out: it ties the
@@ -707,7 +737,85 @@ def _floating_critical(model: StageModel, body: str, idx: int,
         if abs(w_new - w) < 1e-4 * w:
             break
         w = w_new
-    return 2.0 * math.sqrt(c * m)
+    return c, m
+
+
+def body_restoring(model: StageModel, body: str, dof: str, *,
+                   hydro: Mapping[str, HydroDatabase] | None = None,
+                   motions: Mapping[str, DisplacementRAO] | None = None,
+                   resonance: Resonance | None = None) -> Candidate:
+    """A fraction ``f`` of a body's roll or pitch restoring lost.
+
+    Free surfaces of ballast water lower the metacentric height by ``Σ ρ i_t / Δ`` (the
+    tanks' free-surface moments of inertia); a CoG higher than modelled does the same.
+    Wave excitation, inertia and damping stay.
+
+    - Floating body: ``C_dd −= f C_dd`` in its ``free_surface_correction`` (``C`` as in
+      :func:`body_viscous_damping`, i.e. without the connectors' axial stiffness); the
+      equivalent GM loss ``f C / (m g)`` is reported.
+    - Prescribed body: its RAO's ``dof`` column × ``D₀/D₁``, ``D₀ = 1 − r² + 2iζr``,
+      ``D₁ = 1 − f − r² + 2iζr``, ``r = ω/ω_n``, with ``(ω_n, ζ)`` given or estimated
+      from the RAO (:func:`estimate_resonance`).
+    """
+    if dof not in ("roll", "pitch"):
+        raise EffectError(f"body_restoring: dof must be roll or pitch, got {dof!r}")
+    b = model.body(body)
+    idx = DOF_NAMES.index(dof)
+    spec = ParameterSpec("restoring_reduction", *RESTORING_LOSS_BOUNDS, lower_is_absence=True,
+                         description=f"fraction of the {dof} restoring of {body} lost (free "
+                         "surfaces, CoG height)")
+    motions = dict(motions or {})
+    if b.kind == "prescribed":
+        res = _prescribed_resonance(model, b, idx, motions, resonance, "body_restoring",
+                                    "shift")
+
+        def factor(w: FloatArray, f: float) -> ComplexArray:
+            x = w / res.omega_n
+            return np.asarray((1.0 - x**2 + 2j * res.zeta * x)
+                              / (1.0 - f - x**2 + 2j * res.zeta * x), dtype=complex)
+
+        apply = _prescribed_dof_change(body, idx, spec.name, factor)
+        period = 2 * math.pi / res.omega_n
+
+        def describe(v: Mapping[str, float]) -> dict[str, Any]:
+            f = v[spec.name]
+            return {"body": body, "dof": dof, "natural_period_s": period,
+                    "natural_period_after_s": period / math.sqrt(1.0 - f),
+                    "nominal_damping_fraction_critical": res.zeta,
+                    "applied_to": "prescribed-motion RAO"}
+
+        targets = {"body": body, "dof": dof, "natural_period_s": period}
+    elif b.kind == "floating":
+        c, m = _floating_restoring(model, body, idx, hydro or {}, motions)
+        period = 2 * math.pi * math.sqrt(m / c)
+        weight = b.mass * model.gravity
+
+        def apply(state: ForwardState, v: Mapping[str, float]) -> ForwardState:
+            body_now = state.model.body(body)
+            fsc = (np.zeros((6, 6)) if body_now.free_surface_correction is None
+                   else body_now.free_surface_correction.copy())
+            fsc[idx, idx] -= float(v[spec.name]) * c
+            bodies = tuple(replace(x, free_surface_correction=fsc) if x.name == body else x
+                           for x in state.model.bodies)
+            return replace(state, model=replace(state.model, bodies=bodies))
+
+        def describe(v: Mapping[str, float]) -> dict[str, Any]:
+            f = v[spec.name]
+            return {"body": body, "dof": dof, "restoring_N_m_per_rad": c,
+                    "restoring_loss_N_m_per_rad": f * c, "gm_loss_m": f * c / weight,
+                    "natural_period_s": period,
+                    "natural_period_after_s": period / math.sqrt(1.0 - f),
+                    "applied_to": "free_surface_correction"}
+
+        targets = {"body": body, "dof": dof, "natural_period_s": period}
+    else:
+        raise EffectError(f"body_restoring: body {body!r} is {b.kind!r}; only floating and "
+                          "prescribed bodies have hydrostatic restoring")
+    return Candidate(
+        "body_restoring", f"{body}.{dof}", (spec,),
+        f"{dof} resonance of {body} at a longer period and higher, and every channel driven "
+        "by it; little change at shorter periods",
+        targets, apply, describe, {spec.name: 0.1}, {spec.name: spec.lower})
 
 
 # -- measurement-chain effects ----------------------------------------------------------
@@ -934,7 +1042,8 @@ def candidate_effects(
                     screen_by=screen))
             except EffectError as exc:
                 LOG.info("skipped: %s", exc)
-    if "body_viscous_damping" in wanted:
+    body_effects = [e for e in ("body_viscous_damping", "body_restoring") if e in wanted]
+    if body_effects:
         given = opts.get("resonances") or {}
         seen_raos: list[Any] = []
         for b in model.bodies:
@@ -952,11 +1061,16 @@ def candidate_effects(
                 if f"{b.name}.{dof}" in given:
                     period, zeta = given[f"{b.name}.{dof}"]
                     res = Resonance(2 * math.pi / float(period), float(zeta))
-                try:
-                    out.append(body_viscous_damping(model, b.name, dof, hydro=hydro,
-                                                    motions=motions, resonance=res))
-                except (EffectError, ModelError) as exc:
-                    LOG.info("skipped: %s", exc)
+                for effect in body_effects:
+                    if effect == "body_restoring" and dof == "heave":
+                        continue  # free surfaces and CoG height change roll and pitch only
+                    make = body_viscous_damping if effect == "body_viscous_damping" \
+                        else body_restoring
+                    try:
+                        out.append(make(model, b.name, dof, hydro=hydro, motions=motions,
+                                        resonance=res))
+                    except (EffectError, ModelError) as exc:
+                        LOG.info("skipped: %s", exc)
     names = [c.name for c in channels]
     if "sensor_time_offset" in wanted:
         sensors = opts.get("sensors") or sensor_groups(channels)
