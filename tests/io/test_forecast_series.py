@@ -171,6 +171,19 @@ def test_spectral_steps_on_their_own_grid_are_returned_exactly() -> None:
     np.testing.assert_allclose(s.hs(), base.hs() * np.array([1.0, np.sqrt(2.0)]))
 
 
+def test_default_grid_is_the_first_spectral_steps() -> None:
+    base = partitions_to_spectrum(OMEGA, THETA, [swell()])
+    mixed = SeaStateSeries([T0, T0 + timedelta(hours=1)], [(wind_sea(),), base])
+    out = mixed.to_spectra()
+    np.testing.assert_array_equal(out.omega, OMEGA)
+    np.testing.assert_array_equal(out.direction, THETA)
+    np.testing.assert_array_equal(out.density[1], base.density)
+    coarse = mixed.to_spectra(direction=THETA[::2])  # ω from the step, θ given
+    np.testing.assert_array_equal(coarse.omega, OMEGA)
+    with pytest.raises(ValueError, match="no spectral step: give omega and direction"):
+        SeaStateSeries([T0], [(swell(),)]).to_spectra(omega=OMEGA)
+
+
 def test_regrid_keeps_energy_and_direction_across_north() -> None:
     coarse_w = np.linspace(0.1, 3.0, 60)
     coarse_th = np.deg2rad(np.arange(7.5, 360.0, 15.0))

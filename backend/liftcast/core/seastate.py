@@ -266,18 +266,26 @@ class SeaStateSeries:
         return out
 
     # -- spectra ------------------------------------------------------------------------
-    def to_spectra(self, omega: npt.ArrayLike, direction: npt.ArrayLike) -> DirectionalSpectrum:
+    def to_spectra(self, omega: npt.ArrayLike | None = None,
+                   direction: npt.ArrayLike | None = None) -> DirectionalSpectrum:
         """All steps on one grid: DirectionalSpectrum of shape (nt, nω, nθ).
 
         Parameters
         ----------
-        omega : (nω,) [rad/s] strictly increasing.
-        direction : (nθ,) [rad] nautical coming-from, in [0, 2π), increasing.
+        omega : (nω,) [rad/s] strictly increasing; default the first spectral step's.
+        direction : (nθ,) [rad] nautical coming-from, in [0, 2π), increasing; default the
+            first spectral step's (a series of partitions only needs both).
 
         Parametric steps are built by :func:`partitions_to_spectrum` (all at once);
         spectral steps are interpolated by :func:`regrid_spectrum` (exact when the grid
         is the same), all steps sharing a grid in one call.
         """
+        if omega is None or direction is None:
+            first = next((s for s in self.steps if isinstance(s, DirectionalSpectrum)), None)
+            if first is None:
+                raise ValueError("series has no spectral step: give omega and direction")
+            omega = first.omega if omega is None else omega
+            direction = first.direction if direction is None else direction
         w = np.asarray(omega, dtype=float)
         th = np.asarray(direction, dtype=float)
         dens = np.zeros((len(self), w.size, th.size))

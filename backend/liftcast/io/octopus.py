@@ -33,7 +33,6 @@ there, half a step here) and agree elsewhere on a uniform direction grid.
 
 from __future__ import annotations
 
-import gzip
 import logging
 import re
 from dataclasses import dataclass
@@ -45,6 +44,7 @@ import numpy.typing as npt
 from liftcast.core.seastate import Location, SeaStateSeries
 from liftcast.core.spectrum2d import DirectionalSpectrum, circular_bin_widths, trapezoid_weights
 from liftcast.errors import InputError
+from liftcast.io.text_lines import TokenLines, read_text
 
 LOG = logging.getLogger(__name__)
 
@@ -71,49 +71,21 @@ class _Site:
     energy: npt.NDArray[np.float64]  # (nrecs, nf, nd) [m²]
 
 
-class _Lines:
+class _Lines(TokenLines):
     """Non-blank lines split on commas (trailing empty cells dropped), with numbers."""
 
+    strip = "'"
+
     def __init__(self, text: str, src: str) -> None:
-        self.src = src
-        self.items: list[tuple[int, list[str]]] = []
+        items: list[tuple[int, list[str]]] = []
         for i, ln in enumerate(text.splitlines()):
             if not ln.strip():
                 continue
             cells = [c.strip() for c in ln.split(",")]
             while cells and not cells[-1]:
                 cells.pop()
-            self.items.append((i + 1, cells))
-        self.pos = 0
-
-    def peek(self) -> list[str] | None:
-        return self.items[self.pos][1] if self.pos < len(self.items) else None
-
-    def next(self, field: str, what: str) -> tuple[int, list[str]]:
-        if self.pos >= len(self.items):
-            raise InputError(field, f"file ends where {what} was expected", source=self.src)
-        item = self.items[self.pos]
-        self.pos += 1
-        return item
-
-    def error(self, field: str, lineno: int, message: str) -> InputError:
-        return InputError(field, f"line {lineno}: {message}", source=self.src)
-
-    def number(self, tok: str, field: str, lineno: int) -> float:
-        try:
-            return float(tok.lstrip("'"))
-        except ValueError:
-            raise self.error(field, lineno, f"not a number: {tok!r}") from None
-
-
-def _read_text(path: Path) -> str:
-    try:
-        if path.suffix == ".gz":
-            with gzip.open(path, "rt", encoding="ascii", errors="replace") as fh:
-                return fh.read()
-        return path.read_text(encoding="ascii", errors="replace")
-    except (OSError, EOFError) as exc:
-        raise InputError("$", f"cannot read file: {exc}", source=str(path)) from None
+            items.append((i + 1, cells))
+        super().__init__(items, src)
 
 
 def _header_value(lines: _Lines, key: str) -> tuple[int, float]:
@@ -268,7 +240,7 @@ def read_octopus(
     """
     p = Path(path)
     src = str(p)
-    lines = _Lines(_read_text(p), src)
+    lines = _Lines(read_text(p), src)
     if lines.peek() is None:
         raise InputError("$", "empty file", source=src)
     sites: list[_Site] = []

@@ -36,7 +36,6 @@ keeping the energy of each frequency exactly.
 
 from __future__ import annotations
 
-import gzip
 import logging
 import re
 from collections.abc import Sequence
@@ -55,6 +54,7 @@ from liftcast.core.directional import (
 from liftcast.core.seastate import Location, SeaStateSeries, as_utc_datetime64
 from liftcast.core.spectrum2d import DirectionalSpectrum
 from liftcast.errors import InputError
+from liftcast.io.text_lines import TokenLines, read_text
 
 LOG = logging.getLogger(__name__)
 
@@ -110,43 +110,24 @@ class SwanHeader:
         return any(q.name.upper() == "CDIR" for q in self.quantities)
 
 
-class _Lines:
+class _Lines(TokenLines):
     """Non-blank, non-comment lines with their 1-based numbers, read in order."""
 
     def __init__(self, text: str, src: str) -> None:
-        self.src = src
-        self.items = [
+        super().__init__([
             (i + 1, ln.split())
             for i, ln in enumerate(text.splitlines())
             if ln.strip() and not ln.lstrip().startswith("$")
-        ]
-        self.pos = 0
+        ], src)
 
     def peek_keyword(self) -> str | None:
-        if self.pos >= len(self.items):
-            return None
-        return self.items[self.pos][1][0].upper()
-
-    def next(self, field: str, what: str) -> tuple[int, list[str]]:
-        if self.pos >= len(self.items):
-            raise InputError(field, f"file ends where {what} was expected", source=self.src)
-        item = self.items[self.pos]
-        self.pos += 1
-        return item
+        tokens = self.peek()
+        return None if tokens is None else tokens[0].upper()
 
     def skip(self, n_lines: int, field: str, what: str) -> None:
         if self.pos + n_lines > len(self.items):
             raise InputError(field, f"file ends inside {what}", source=self.src)
         self.pos += n_lines
-
-    def error(self, field: str, lineno: int, message: str) -> InputError:
-        return InputError(field, f"line {lineno}: {message}", source=self.src)
-
-    def number(self, tok: str, field: str, lineno: int) -> float:
-        try:
-            return float(tok)
-        except ValueError:
-            raise self.error(field, lineno, f"not a number: {tok!r}") from None
 
     def count(self, field: str) -> int:
         n, tok = self.next(field, f"the number of {field} entries")
@@ -177,16 +158,6 @@ class _Lines:
                 )
             out[i] = [self.number(t, field, n) for t in tok]
         return out
-
-
-def _read_text(path: Path) -> str:
-    try:
-        if path.suffix == ".gz":
-            with gzip.open(path, "rt", encoding="ascii", errors="replace") as fh:
-                return fh.read()
-        return path.read_text(encoding="ascii", errors="replace")
-    except (OSError, EOFError) as exc:
-        raise InputError("$", f"cannot read file: {exc}", source=str(path)) from None
 
 
 def _expect(lines: _Lines, keywords: tuple[str, ...], what: str) -> tuple[int, str]:
@@ -527,7 +498,7 @@ def read_swan_spec(
     """
     p = Path(path)
     src = str(p)
-    lines = _Lines(_read_text(p), src)
+    lines = _Lines(read_text(p), src)
     header = _read_header(lines)
     i_dens, i_dir, i_spr = _check_quantities(header, src)
     k_sel = _select_location(header, location, src)
@@ -650,12 +621,6 @@ def write_swan_spec(
     omega, direction : [rad/s], [rad coming-from] grid; default the first spectral
         step's grid.
     """
-    if omega is None or direction is None:
-        first = next((s for s in series.steps if isinstance(s, DirectionalSpectrum)), None)
-        if first is None:
-            raise ValueError("series has no spectral step: give omega and direction")
-        omega = first.omega if omega is None else omega
-        direction = first.direction if direction is None else direction
     spec = series.to_spectra(omega, direction)
     if spec.direction.size < 2:
         raise ValueError("a SWAN 2-D file needs at least 2 directions")

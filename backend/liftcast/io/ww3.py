@@ -347,12 +347,6 @@ def write_ww3(
     omega, direction : [rad/s], [rad coming-from] grid; default the first spectral
         step's grid.
     """
-    if omega is None or direction is None:
-        first = next((s for s in series.steps if isinstance(s, DirectionalSpectrum)), None)
-        if first is None:
-            raise ValueError("series has no spectral step: give omega and direction")
-        omega = first.omega if omega is None else omega
-        direction = first.direction if direction is None else direction
     spec = series.to_spectra(omega, direction)
     f = spec.omega / TWO_PI
     # Going-to directions, per Hz and per radian.
