@@ -56,3 +56,32 @@ def test_bad_names_exit_non_zero(database_url) -> None:
     _seed(database_url)
     r = runner.invoke(app, ["limits", "--operation", "test-op", "--stage", "nope"])
     assert r.exit_code == 1 and "no stage 'nope'" in r.stderr
+
+
+def test_window_from_a_swan_file_agrees_with_the_same_forecast_as_json(database_url,
+                                                                      tmp_path) -> None:
+    """A forecast tool's SWAN spectral file (here the test forecast written as one, 2-D
+    spectra on a 36 × 80 grid) gives the same go/no-go as the parametric forecast; a file
+    of unknown type is a one-line error."""
+    import numpy as np
+
+    from liftcast.io.forecast_json import read_forecast_json
+    from liftcast.io.swan_spec import write_swan_spec
+
+    _seed(database_url)
+    doc = _forecast([3.0] * 4 + [0.5] * 12 + [3.0] * 4)
+    (tmp_path / "gap.json").write_text(json.dumps(doc))
+    write_swan_spec(read_forecast_json(doc), tmp_path / "gap.spec",
+                    omega=np.linspace(0.1, 3.0, 80),
+                    direction=np.deg2rad(np.arange(0.0, 360.0, 10.0)))
+    go = {}
+    for name in ("gap.json", "gap.spec"):
+        r = runner.invoke(app, ["window", "--operation", "test-op", "--forecast",
+                                str(tmp_path / name), "--json"])
+        assert r.exit_code == 0, r.output
+        go[name] = json.loads(r.stdout)["go"]
+    assert go["gap.spec"] == go["gap.json"] and any(go["gap.json"])
+    (tmp_path / "gap.grib").write_bytes(b"GRIB")
+    r = runner.invoke(app, ["window", "--operation", "test-op", "--forecast",
+                            str(tmp_path / "gap.grib")])
+    assert r.exit_code == 1 and "unknown file type" in r.stderr

@@ -25,25 +25,46 @@ def _fail(exc: Exception) -> None:
     raise typer.Exit(1)
 
 
+#: SWAN spectral file suffixes (``.gz`` of them too).
+_SWAN_SUFFIXES = (".spec", ".spc", ".sp1", ".sp2", ".swn")
+
+
+def _is_octopus(path: Path) -> bool:
+    """An Octopus file opens with "Forecast valid for …" (a forecast CSV with a header row)."""
+    from liftcast.io.text_lines import read_text
+
+    head = read_text(path).lstrip()[:40].lower()
+    return head.startswith("forecast valid for")
+
+
 def _read_forecast_file(path: Path) -> Any:
     from liftcast.io.forecast_csv import read_forecast_csv
     from liftcast.io.forecast_json import read_forecast_json
+    from liftcast.io.octopus import read_octopus
+    from liftcast.io.swan_spec import read_swan_spec
     from liftcast.io.ww3 import read_ww3
 
-    suffix = path.suffix.lower()
+    suffixes = [x.lower() for x in path.suffixes]
+    suffix = suffixes[-2] if len(suffixes) > 1 and suffixes[-1] == ".gz" else path.suffix.lower()
     if suffix == ".json":
         return read_forecast_json(path)
-    if suffix == ".csv":
-        return read_forecast_csv(path)
     if suffix in (".nc", ".nc4"):
         return read_ww3(path)
-    raise LiftcastError(f"--forecast {path}: unknown file type (use .json, .csv or .nc)")
+    if suffix in _SWAN_SUFFIXES:
+        return read_swan_spec(path)
+    if suffix in (".oct", ".octopus") or (suffix == ".csv" and _is_octopus(path)):
+        return read_octopus(path)
+    if suffix == ".csv":
+        return read_forecast_csv(path)
+    raise LiftcastError(f"--forecast {path}: unknown file type (use .json, .csv, .nc, "
+                        f"SWAN {', '.join(_SWAN_SUFFIXES)} or Octopus .oct)")
 
 
 def window(
     operation: str = typer.Option(..., help="Stored operation name (e.g. demo)."),
     forecast: str = typer.Option(..., help="Stored forecast name, or a forecast file "
-                                 "(.json, .csv, WAVEWATCH III .nc)."),
+                                 "(.json, .csv, WAVEWATCH III .nc, SWAN .spec/.sp2, Octopus "
+                                 ".oct or .csv)."),
     as_json: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
 ) -> None:
     """Go/no-go per start time and the earliest weather window of an operation."""
