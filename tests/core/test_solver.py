@@ -140,6 +140,28 @@ def test_hanging_load_pendulum_and_vertical_transfer() -> None:
                                rtol=1e-9)
 
 
+@pytest.mark.parametrize("offset_m", [0.02, 0.1, 0.3, 1.0])
+def test_chain_drawn_off_vertical_swings_into_equilibrium(offset_m: float) -> None:
+    """A load drawn ``a`` beside the point its wire hangs from (a block a few cm off its
+    sheave): axial stiffness alone leaves its sway out of balance by ``W a/L``; with the
+    tension's geometric stiffness ``T/L`` it swings back by ``a`` and the wire carries
+    the weight, ``T = W`` to the order (a/L)², with the swing reported."""
+    m, length, k = 2.0e5, 30.0, 5e7
+    tip = RigidBody("tip", 0.0, [0.0, 0.0, 0.0], kind="prescribed",
+                    motion=PrescribedMotion("tip"))
+    load = RigidBody("load", m, [offset_m, 0.0, -length - 1.0],
+                     radii_of_gyration=[1.0, 1.0, 1.0],
+                     points={"top": [offset_m, 0.0, -length]})
+    wire = Connector("wire", Attachment("tip", [0.0, 0.0, 0.0]), Attachment("load", "top"),
+                     stiffness=k)
+    st = solve_statics(StageModel("off-vertical", (tip, load), (wire,)))
+    weight = m * G
+    assert st.tensions["wire"] == pytest.approx(weight, rel=2 * (offset_m / length) ** 2 + 1e-9)
+    assert st.residual < 1e-3 * weight
+    stretch = weight / k
+    assert st.max_displacement == pytest.approx(math.hypot(offset_m, stretch), rel=0.05)
+
+
 def test_compound_pendulum_lever_arm_stiffness() -> None:
     """A rigid body hanging from a point h above its CoG: the surge–pitch pair has
     K = T [[1/L, h/L], [h/L, h²/L + h]] (potential energy of the double pendulum)."""

@@ -253,3 +253,24 @@ def test_demo_hulls_are_the_shipped_databases(hydro: dict[str, HydroDatabase]) -
     assert single.displaced_volume[0] == pytest.approx(tl.DEMO_HULLS["sscv"][0], rel=1e-9)
     np.testing.assert_allclose(single.reference_points[0], tl.SSCV_HYDRO_ORIGIN)
     assert math.isclose(single.water_depth, tl.WATER_DEPTH)
+
+
+@pytest.mark.parametrize("stage", tl.STAGES)
+def test_the_tables_off_vertical_rigging_solves_too(stage: str, monkeypatch: pytest.MonkeyPatch,
+                                                     statics: dict[str, StaticSolution]) -> None:
+    """With the tables' own plan positions (blocks 2 cm aft of the axles, lift points
+    0.22 m inboard of the blocks: chains drawn off vertical) every stage's statics
+    balance, and the hook loads stay within 0.5 % of the demo's vertical rigging."""
+    from liftcast.core.assembly import solve_statics
+
+    for side, xy in tl.BLOCK_XY.items():
+        monkeypatch.setitem(tl.DEMO_BLOCK_XY, side, xy)
+    for lp, xy in tl.LIFT_POINTS_XY.items():
+        monkeypatch.setitem(tl.DEMO_LIFT_POINTS_XY, lp, xy)
+    model = tl.build_stage_model(stage)
+    assert model.body("sb_block").cog[0] == pytest.approx(-33.23)
+    st = solve_statics(model)
+    weight = sum(b.mass for b in model.bodies if b.kind == "free") * model.gravity
+    assert st.residual < 1e-3 * weight
+    for hoist in ("sb_hoist", "ps_hoist"):
+        assert st.tensions[hoist] == pytest.approx(statics[stage].tensions[hoist], rel=5e-3)

@@ -371,32 +371,78 @@ def solve_statics(model: StageModel, *, max_iter: int = 50, tol: float = 1e-10) 
         np.max(np.abs(basis), axis=0), 1e-300) if basis.size else np.zeros(0)
     max_defl = max(STATICS_MAX_DEFLECTION,
                    0.1 * max((geos[c.name].distance for c in live), default=0.0))
-    x_sel = np.zeros(int(sel.sum()))
-    ksel = np.zeros((int(sel.sum()),) * 2)
     lam: npt.NDArray[Any] = np.zeros(gsel.shape[0])
-    it = 0
-    for _ in range(max_iter):
-        it += 1
-        kmat, _ = structural_stiffness(model, layout, {}, stiff, {}, {}, axial=spring_names)
-        ksel = kmat[np.ix_(sel, sel)]
-        kr = basis.T @ ksel @ basis
-        # Deflection measure of the reduced modes, through the hinge basis.
-        x_sel = basis @ _solve_semidefinite(kr, basis.T @ f[sel], reach_len, max_defl)
-        x_all = np.zeros(n_all)
-        x_all[sel] = x_sel
-        old = dict(tensions)
-        for c in springs:
-            tensions[c.name] = stiff[c.name] * float(geos[c.name].e @ ops[c.name] @ x_all)
-        stiff_new = {c.name: c.axial_stiffness(geos[c.name].distance, tensions[c.name])
+    fixed = {c.name: tensions[c.name] for c in live if c.pretension is not None}
+    stiff0 = dict(stiff)
+
+    def passes(swing: Mapping[str, float] | None
+               ) -> tuple[FloatArray, FloatArray, dict[str, float], dict[str, float], int]:
+        """Solve ``K x = f`` to a fixed point of the moduli (and, given the ``swing``
+        tensions to start from, of the tensions' geometric and lever-arm stiffness)."""
+        t_now = dict(tensions)
+        k_now = dict(stiff0)
+        geometric = {**fixed, **(swing or {})}
+        x_sel = np.zeros(int(sel.sum()))
+        ksel = np.zeros((int(sel.sum()),) * 2)
+        n = 0
+        for _ in range(max_iter):
+            n += 1
+            kmat, _ = structural_stiffness(model, layout, {} if swing is None else geometric,
+                                           k_now, {}, {}, axial=spring_names)
+            ksel = kmat[np.ix_(sel, sel)]
+            kr = basis.T @ ksel @ basis
+            # Deflection measure of the reduced modes, through the hinge basis.
+            x_sel = basis @ _solve_semidefinite(kr, basis.T @ f[sel], reach_len, max_defl)
+            x_all = np.zeros(n_all)
+            x_all[sel] = x_sel
+            old = dict(t_now)
+            for c in springs:
+                t_now[c.name] = k_now[c.name] * float(geos[c.name].e @ ops[c.name] @ x_all)
+            k_new = {c.name: c.axial_stiffness(geos[c.name].distance, t_now[c.name])
                      for c in live}
-        stiff_ok = all(math.isclose(stiff_new[k], stiff[k], rel_tol=tol) for k in stiff)
-        stiff = stiff_new
-        scale = max(weight, max((abs(t) for t in tensions.values()), default=0.0), 1.0)
-        changed = max((abs(tensions[k] - old[k]) for k in tensions), default=0.0)
-        if stiff_ok or changed <= tol * scale:
-            break
+            k_ok = all(math.isclose(k_new[k], k_now[k], rel_tol=tol) for k in k_now)
+            k_now = k_new
+            scale = max(weight, max((abs(t) for t in t_now.values()), default=0.0), 1.0)
+            if swing is None:
+                changed = max((abs(t_now[k] - old[k]) for k in t_now), default=0.0)
+                if k_ok or changed <= tol * scale:
+                    break
+            else:
+                changed = max((abs(t_now[k] - geometric[k]) for k in t_now), default=0.0)
+                geometric = dict(t_now)
+                if k_ok and changed <= tol * scale:
+                    break
+        else:
+            LOG.warning("statics: did not converge in %d passes", max_iter)
+        return x_sel, ksel, t_now, k_now, n
+
+    def out_of_balance(x_sel: FloatArray, ksel: FloatArray) -> float:
+        unb = ksel @ x_sel - f[sel]
+        if gsel.shape[0]:
+            unb = unb - gsel.T @ np.linalg.lstsq(gsel.T, unb, rcond=1e-12)[0]
+        return float(np.max(np.abs(unb), initial=0.0))
+
+    x_sel, ksel, t_axial, stiff, it = passes(None)
+    load_scale = max(weight, max((abs(t) for t in t_axial.values()), default=0.0), 1.0)
+    swung = None
+    if out_of_balance(x_sel, ksel) > STATICS_RTOL * load_scale:
+        # A chain drawn off vertical (a block a few cm beside its sheave, lift points off
+        # the block's plane) leaves its sway unbalanced with axial stiffness alone. With
+        # the tensions' geometric stiffness it hangs as a pendulum and swings into
+        # equilibrium; the given geometry stays the model's (the swing is reported).
+        # Where the axial pass carried nothing (the whole load on a dropped mechanism),
+        # the swing starts from the weight along the line: any positive guess makes
+        # the pendulum stiff, and the passes correct it.
+        start = {c.name: t_axial[c.name] if t_axial[c.name] > 0.0
+                 else weight * abs(float(geos[c.name].e[2])) for c in springs}
+        swung = passes(start)
+        if out_of_balance(swung[0], swung[1]) >= out_of_balance(x_sel, ksel):
+            swung = None
+    if swung is None:
+        tensions = t_axial
     else:
-        LOG.warning("statics: modulus-curve stiffness did not converge in %d passes", max_iter)
+        x_sel, ksel, tensions, stiff, n_swing = swung
+        it += n_swing
     # Reactions: K x − f = Gᵀ λ on the free dofs; what is left is out of balance.
     unbalanced = ksel @ x_sel - f[sel]
     if gsel.shape[0]:
