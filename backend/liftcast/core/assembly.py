@@ -433,9 +433,9 @@ def solve_statics(model: StageModel, *, max_iter: int = 50, tol: float = 1e-10) 
         # Where the axial pass carried nothing (the whole load on a dropped mechanism),
         # the swing starts from the weight along the line: any positive guess makes
         # the pendulum stiff, and the passes correct it.
-        start = {c.name: t_axial[c.name] if t_axial[c.name] > 0.0
-                 else weight * abs(float(geos[c.name].e[2])) for c in springs}
-        swung = passes(start)
+        t_start = {c.name: t_axial[c.name] if t_axial[c.name] > 0.0
+                   else weight * abs(float(geos[c.name].e[2])) for c in springs}
+        swung = passes(t_start)
         if out_of_balance(swung[0], swung[1]) >= out_of_balance(x_sel, ksel):
             swung = None
     if swung is None:
