@@ -70,11 +70,14 @@ def test_acceleration_and_rates_are_time_derivatives() -> None:
              ch("a", "acceleration", body="vessel", point=p, point_frame="global",
                 axis=np.array([0.3, 0.4, 0.866])),
              ch("r", "angle", body="vessel", axis=np.array([1.0, 1.0, 0.0])),
-             ch("rr", "angular_rate", body="vessel", axis=np.array([1.0, 1.0, 0.0]))]
+             ch("rr", "angular_rate", body="vessel", axis=np.array([1.0, 1.0, 0.0])),
+             ch("v", "velocity", body="vessel", point=p, point_frame="global",
+                axis=np.array([0.3, 0.4, 0.866]))]
     h = channel_transfer_functions(model, None, chans, W, BETAS).values
     iw = 1j * W[:, None]
     np.testing.assert_allclose(h[..., 1], iw**2 * h[..., 0], rtol=1e-12)
     np.testing.assert_allclose(h[..., 3], iw * h[..., 2], rtol=1e-12)
+    np.testing.assert_allclose(h[..., 4], iw * h[..., 0], rtol=1e-12)
 
 
 def test_local_axes_rotate_with_the_body_and_the_mounting() -> None:

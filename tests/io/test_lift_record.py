@@ -70,6 +70,22 @@ def test_read_converts_units_and_keeps_time_bases(tmp_path: Path) -> None:
     assert np.rad2deg(rec.wave_spectrum.mean_direction()) == pytest.approx(200, abs=0.5)
 
 
+def test_velocity_channel_in_cm_per_s(tmp_path: Path) -> None:
+    """An MRU's heave velocity: kind ``velocity``, read in m/s; a unit of another kind is
+    refused naming the field."""
+    meta = _meta()
+    meta["channels"].append({"name": "heave_vel", "kind": "velocity", "units": "cm/s",
+                             "body": "vessel", "axis": "z", "column": "roll_rate"})
+    rec = read_lift_record(_write(tmp_path / "r", meta, CSV, {"wave.csv": WAVE}))
+    vel = rec.channel("heave_vel")
+    assert vel.kind == "velocity" and vel.unit == "m/s"
+    assert vel.values[0] == pytest.approx(0.1e-2)
+    meta["channels"][-1]["units"] = "deg/s"
+    with pytest.raises(InputError) as err:
+        read_lift_record(_write(tmp_path / "bad", meta, CSV, {"wave.csv": WAVE}))
+    assert err.value.field == "channels[3].units" and "cm/s" in err.value.message
+
+
 def test_zip_reads_like_folder(tmp_path: Path) -> None:
     folder = _write(tmp_path / "r", _meta(), CSV, {"wave.csv": WAVE})
     zpath = tmp_path / "r.zip"

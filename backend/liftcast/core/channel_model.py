@@ -10,6 +10,7 @@ phase a lead on the wave crest at the global origin (``docs/conventions.md``).
 What a channel measures (axes ``n`` and points ``P`` as declared in the record):
 
 - ``displacement`` [m]: ``n · u_P`` with ``u_P = u_G + θ × (P − G)``;
+- ``velocity`` [m/s]: ``iω n · u_P``;
 - ``acceleration`` [m/s²]: ``(iω)² n · u_P``; for an axis in **body-local** axes (a
   strapped-down accelerometer) optionally plus the gravity component of its tilt: such
   a sensor measures specific force ``Rᵀ (a + g e_z)``, whose first-order dynamic part
@@ -50,8 +51,8 @@ FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
 
 E_Z = np.array([0.0, 0.0, 1.0])
-_UNITS = {"displacement": "m", "acceleration": "m/s^2", "angular_rate": "rad/s",
-          "angle": "rad", "tension": "N"}
+_UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2",
+          "angular_rate": "rad/s", "angle": "rad", "tension": "N"}
 
 
 class ChannelModelError(ValueError):
@@ -175,8 +176,8 @@ def channel_responses(
             j = use(("tension", conns), lambda c=conns: Response(
                 f"__tension[{'+'.join(c)}]", "hook_load", connectors=c))
             row[j] = 1.0
-        elif geo.kind in ("displacement", "acceleration"):
-            quantity = "displacement" if geo.kind == "displacement" else "acceleration"
+        elif geo.kind in ("displacement", "velocity", "acceleration"):
+            quantity = geo.kind
             p, n = geo.point, geo.axis
             assert p is not None and n is not None
             key = ("point", geo.body, tuple(np.round(p, 12)), tuple(np.round(n, 12)), quantity)

@@ -3,7 +3,8 @@
 A record holds what sensors saw during one lift stage (motion sensors, load pins, a wave
 buoy), already converted to SI by the reader (:mod:`liftcast.io.lift_record`):
 
-- ``acceleration`` [m/s²] and ``displacement`` [m] along an axis at a point on a body;
+- ``acceleration`` [m/s²], ``velocity`` [m/s] and ``displacement`` [m] along an axis at a
+  point on a body (e.g. an MRU's heave, heave velocity and heave acceleration);
 - ``angular_rate`` [rad/s] and ``angle`` [rad] about an axis of a body;
 - ``tension`` [N] of one or several named connectors (a hook load is the sum of the
   main-hoist connectors), with or without the static part.
@@ -28,6 +29,7 @@ FloatArray = npt.NDArray[np.float64]
 
 CHANNEL_KINDS: dict[str, str] = {
     "acceleration": "m/s^2",
+    "velocity": "m/s",
     "displacement": "m",
     "angular_rate": "rad/s",
     "angle": "rad",

@@ -40,6 +40,7 @@ VERSION = 1
 UNITS: dict[str, tuple[str, float]] = {
     "m/s^2": ("acceleration", 1.0), "m/s2": ("acceleration", 1.0),
     "g": ("acceleration", 9.80665),
+    "m/s": ("velocity", 1.0), "cm/s": ("velocity", 1e-2), "mm/s": ("velocity", 1e-3),
     "m": ("displacement", 1.0), "mm": ("displacement", 1e-3), "cm": ("displacement", 1e-2),
     "rad/s": ("angular_rate", 1.0), "deg/s": ("angular_rate", np.pi / 180.0),
     "rad": ("angle", 1.0), "deg": ("angle", np.pi / 180.0),

@@ -100,14 +100,14 @@ def _motion_rows(model: StageModel, chans: Sequence[Channel], body: str,
         n = geo.axis
         assert n is not None
         grav = None
-        if ch.kind in ("displacement", "acceleration"):
+        if ch.kind in ("displacement", "velocity", "acceleration"):
             if ch.kind == "acceleration" and geo.local_axes and (
                     specific_force.get(ch.name, True) if isinstance(specific_force, Mapping)
                     else specific_force):
                 grav = model.gravity * np.cross(n, E_Z)
             assert geo.point is not None
             row = np.concatenate([n, -(n @ skew(geo.point - b.cog))])
-            how = "displacement" if ch.kind == "displacement" else "acceleration"
+            how = ch.kind
         else:
             row = np.concatenate([np.zeros(3), n])
             how = "angle" if ch.kind == "angle" else "angular_rate"
@@ -206,7 +206,7 @@ def hook_load_from_motion(
             xi = xi - xi.mean()
             if kind in ("displacement", "angle"):
                 y = bandpass_fft(xi, rate_hz, omega_low=lo, omega_high=hi, end_taper=0.05)
-            elif kind == "angular_rate":
+            elif kind in ("angular_rate", "velocity"):
                 y = integrate_fd(xi, rate_hz, n=1, omega_highpass=lo, omega_lowpass=hi,
                                  taper=0.2)
             else:
