@@ -342,6 +342,15 @@ SCENARIOS: tuple[Scenario, ...] = (
              beta_deg=100.0, seed=92, roll=(16.0, 0.04),
              vessel_restoring=(3, 16.0, 0.04, 0.2), truth={"restoring_reduction": 0.2},
              variant="vessel.roll", affected=("tip_y", "mru_x")),
+    # An MRU heave filter: the sensor's displacements high-passed (corner period 20/15 s).
+    Scenario("tip_heave_filter", "sensor_highpass", hs=1.0, tp=14.0, beta_deg=150.0,
+             seed=101, hidden={"highpass": {"tip": 20.0}},
+             truth={"corner_frequency_rad_s": 2 * math.pi / 20.0}, variant="tip",
+             affected=("tip_z",)),
+    Scenario("load_heave_filter_lift_off", "sensor_highpass", stage="lift-off", hs=0.6,
+             tp=12.0, beta_deg=170.0, seed=102, hidden={"highpass": {"load": 15.0}},
+             truth={"corner_frequency_rad_s": 2 * math.pi / 15.0}, variant="load",
+             affected=("load_z",), gap_metric="phase_gap_rad"),
     # Tugger lines on the topsides.
     Scenario("tugger_surge", "lift_object_restraint", hs=0.8, tp=10.0, beta_deg=170.0,
              seed=71, hidden={"tuggers": [{"name": "tug_x", "load_point": _COG,

@@ -46,7 +46,7 @@ from liftcast.core.calibration.effects import (
 )
 from liftcast.core.channel_model import channel_transfer_functions
 from liftcast.core.comparison import measured_cross_spectra
-from liftcast.core.model import Attachment, Connector, RopeSpec
+from liftcast.core.model import Attachment, Connector, RigidBody, RopeSpec, StageModel
 from liftcast.core.records import Channel, LiftRecord
 from liftcast.core.spectrum2d import DirectionalSpectrum
 
@@ -331,3 +331,43 @@ def test_a_named_motion_rao_is_embedded_when_changed(twin: dict) -> None:
     assert np.abs(table.values[:, :, 2]).max() < np.abs(twin["rao"].values[:, :, 2]).max()
     assert embed_motions(ForwardState(model, motions), motions).body("vessel").motion.rao == (
         "vessel_rao")
+
+
+def test_highpass_correction_is_the_butterworth_an_mru_runs() -> None:
+    """``B(ω/ω_c)``: −3 dB and a 90° lead at the corner, (ω/ω_c)² gain far below it, 1
+    far above; it matches scipy's causal digital Butterworth (what the simulator and an
+    MRU run) well below Nyquist, and survives the JSON round trip of a chain."""
+    import scipy.signal as ss
+
+    wc = 2 * np.pi / 20.0
+    corr = ChannelCorrection(highpass=(wc,))
+    at = corr.factor([wc])[0]
+    assert abs(at) == pytest.approx(1 / np.sqrt(2), rel=1e-12)
+    assert np.angle(at) == pytest.approx(np.pi / 2, rel=1e-12)
+    assert abs(corr.factor([wc / 100])[0]) == pytest.approx(1e-4, rel=1e-3)
+    assert abs(corr.factor([wc * 100])[0]) == pytest.approx(1.0, rel=1e-3)
+    fs = 20.0
+    sos = ss.butter(2, wc / (2 * np.pi), btype="highpass", fs=fs, output="sos")
+    w = np.linspace(0.05, 3.0, 40)
+    _, h = ss.sosfreqz(sos, worN=w / (2 * np.pi), fs=fs)
+    np.testing.assert_allclose(corr.factor(w), h, atol=2e-3)
+    chain = {"tip_z": corr.combine(ChannelCorrection(time_offset=0.3))}
+    back = chain_from_dict(chain_to_dict(chain))
+    np.testing.assert_allclose(back["tip_z"].factor(w), chain["tip_z"].factor(w), rtol=1e-15)
+
+
+def test_highpass_candidates_cover_position_and_velocity_channels_only() -> None:
+    from liftcast.core.calibration.effects import sensor_highpass
+    from liftcast.core.records import Channel
+
+    t = np.arange(3.0)
+    chans = [Channel(f"mru_{k}", k, t, np.zeros(3), body="vessel", point=np.zeros(3),
+                     axis=np.array([0.0, 0.0, 1.0]))
+             for k in ("displacement", "velocity", "acceleration", "angle")]
+    model = StageModel("m", (RigidBody("vessel", 1e6, np.zeros(3),
+                                       radii_of_gyration=np.ones(3)),))
+    cand = sensor_highpass("mru", ["mru_displacement", "mru_velocity"])
+    state = cand.apply(ForwardState(model), {"corner_frequency_rad_s": 0.3})
+    assert set(state.chain) == {"mru_displacement", "mru_velocity"}
+    found = candidate_effects(model, chans, effects=["sensor_highpass"])
+    assert [c.targets["channels"] for c in found] == [["mru_displacement", "mru_velocity"]]

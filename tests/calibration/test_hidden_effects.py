@@ -1,6 +1,6 @@
 """The hidden-effect record set: the calibration must name what the simulator hid.
 
-Eighteen simulated records (``tests/calibration/scenarios.py``): every effect of the
+Twenty simulated records (``tests/calibration/scenarios.py``): every effect of the
 library hidden at least twice with different sea states and parameter values, in the
 free-hanging and lift-off stages (and a deep-water lowering whose bounce mode lies in the
 wave band), three ``none`` controls, the thesis' own situation (the topsides sensor
@@ -65,6 +65,7 @@ def test_the_set_covers_every_effect_twice() -> None:
         counts[sc.effect] = counts.get(sc.effect, 0) + 1
     assert set(counts) == {"none", "connector_damping", "connector_stiffness",
                            "body_viscous_damping", "body_restoring", "sensor_time_offset",
+                           "sensor_highpass",
                            "load_cell_transfer", "lift_object_restraint"}
     assert all(n >= 2 for n in counts.values())
     assert len(SCENARIOS) >= 14

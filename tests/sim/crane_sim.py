@@ -597,6 +597,9 @@ class HiddenEffects:
         the true sampling instants plus τ (the channel lags by τ: phase −ωτ).
     load_cell : :class:`LoadCell` applied to ``'hook_load'`` channels.
     tuggers : extra tugger lines restraining the load.
+    highpass : ``{sensor name: corner period [s]}``; the sensor's displacement and
+        velocity outputs pass a causal 2nd-order Butterworth high-pass (an MRU's heave
+        filter), run on the simulation's time grid from the start of the warm-up.
     """
 
     hoist_damping: float = 0.0
@@ -609,6 +612,7 @@ class HiddenEffects:
     clock_offsets: Mapping[str, float] = field(default_factory=dict)
     load_cell: LoadCell | None = None
     tuggers: Sequence[Tugger] = ()
+    highpass: Mapping[str, float] = field(default_factory=dict)
 
 
 SensorKind = Literal[
@@ -1981,6 +1985,14 @@ def _record_sensor(
         kb = kin[sensor.body]
         linear = kb.prescribed
         pos, vel, acc, jerk, static = _point_signals(kb, point, linear)
+        corner = effects.highpass.get(sensor.name)
+        if corner is not None and kind in ("displacement", "velocity"):
+            # Filtering is linear and time-invariant: the filtered velocity is the
+            # derivative of the filtered position, as the Hermite interpolation needs.
+            sos = ss.butter(2, 1.0 / corner, btype="highpass", fs=1.0 / float(t[1] - t[0]),
+                            output="sos")
+            pos, vel, acc = (ss.sosfilt(sos, x, axis=0) for x in (pos - static, vel, acc))
+            static = np.zeros_like(static)
         if kind == "displacement":
             vals = _interp(t, pos, vel, ts) - static
         elif kind == "velocity":

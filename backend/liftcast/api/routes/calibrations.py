@@ -32,7 +32,7 @@ class CalibrationRequest(BaseModel):
     effects: list[str] | None = Field(default=None, description="effects to try (default "
                                       "all): connector_damping, connector_stiffness, "
                                       "body_viscous_damping, body_restoring, "
-                                      "sensor_time_offset, "
+                                      "sensor_time_offset, sensor_highpass, "
                                       "load_cell_transfer, lift_object_restraint")
     channels: list[str] | None = Field(default=None, description="channels to use")
     bic_threshold: float = Field(default=10.0, gt=0, le=1e4,

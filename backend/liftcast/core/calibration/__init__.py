@@ -7,7 +7,7 @@ systematically and honestly:
 
 - :mod:`.effects` — the candidate-effect library (``connector_damping``,
   ``connector_stiffness``, ``body_viscous_damping``, ``body_restoring``,
-  ``sensor_time_offset``,
+  ``sensor_time_offset``, ``sensor_highpass``,
   ``load_cell_transfer``, ``lift_object_restraint``, ``none``), each a parametrised change
   to the model or to the measurement chain with plausible bounds and a signature;
 - :mod:`.likelihood` — the fit criterion: the Whittle (complex-Wishart) deviance of all

@@ -21,6 +21,10 @@ the author could not tell apart by hand):
                            ``D₁ = 1 − f − r² + 2iζr``.
 ``sensor_time_offset``     a clock offset τ of one sensor against the others: its channels
                            × ``e^{−iωτ}`` (τ > 0: time stamps late, the signal appears to lag).
+``sensor_highpass``        a motion sensor's position/velocity outputs are high-passed (an
+                           MRU's heave filter; thesis §7.3.1: its real-time heave carries a
+                           phase lag): 2nd-order Butterworth, corner ω_c — gain falls and the
+                           phase leads below ω_c, unlike a clock offset's −ωτ.
 ``load_cell_transfer``     the load pin does not read the hook load: gain ``g`` and a
                            first-order lag on the dynamic part, ``g/(1 + iωT)`` (thesis root
                            causes 2 and 3).
@@ -68,7 +72,8 @@ ComplexArray = npt.NDArray[np.complex128]
 
 EFFECT_NAMES: tuple[str, ...] = (
     "connector_damping", "connector_stiffness", "body_viscous_damping", "body_restoring",
-    "sensor_time_offset", "load_cell_transfer", "lift_object_restraint", "none",
+    "sensor_time_offset", "sensor_highpass", "load_cell_transfer", "lift_object_restraint",
+    "none",
 )
 MODEL_EFFECTS = frozenset({"connector_damping", "connector_stiffness", "body_viscous_damping",
                            "body_restoring", "lift_object_restraint"})
@@ -88,6 +93,11 @@ BODY_DAMPING_BOUNDS = (1e-3, 1.0)
 RESTORING_LOSS_BOUNDS = (5e-3, 0.9)
 #: Largest sensor clock offset considered [s].
 MAX_TIME_OFFSET = 10.0
+#: Corner frequencies of a motion sensor's high-pass [rad/s]: from far below any wave
+#: (no filter: the lower bound is absence) to a 2 s corner period.
+HIGHPASS_CORNER_BOUNDS = (5e-3, math.pi)
+#: Channel kinds an MRU integrates (and so high-passes): position and velocity.
+HIGHPASSED_KINDS = ("displacement", "velocity")
 LOAD_CELL_GAIN_BOUNDS = (0.01, 3.0)
 LOAD_CELL_LAG_BOUNDS = (1e-3, 30.0)
 RESTRAINT_STIFFNESS_BOUNDS = (1e3, 1e8)
@@ -142,18 +152,22 @@ class ParameterSpec:
 
 @dataclass(frozen=True)
 class ChannelCorrection:
-    """Measurement-chain correction of one channel: ``gain · Π 1/(1 + iωT_k) · e^{−iωτ}``.
+    """Measurement-chain correction of one channel:
+    ``gain · Π 1/(1 + iωT_k) · Π B(ω/ω_c) · e^{−iωτ}``.
 
     Attributes
     ----------
     gain : [-] multiplies the dynamic part.
     lags : [s] time constants of first-order lags.
     time_offset : [s] τ > 0: the channel's time stamps are late by τ.
+    highpass : [rad/s] corner frequencies ω_c of 2nd-order Butterworth high-passes
+        ``B(x) = (ix)² / (1 + √2 ix + (ix)²)``.
     """
 
     gain: float = 1.0
     lags: tuple[float, ...] = ()
     time_offset: float = 0.0
+    highpass: tuple[float, ...] = ()
 
     def factor(self, omega: npt.ArrayLike) -> ComplexArray:
         """(nω,) complex factor on the channel's transfer function."""
@@ -161,21 +175,27 @@ class ChannelCorrection:
         f = np.asarray(self.gain * np.exp(-1j * w * self.time_offset), dtype=complex)
         for tc in self.lags:
             f = f / (1.0 + 1j * w * tc)
+        for wc in self.highpass:
+            s = 1j * w / wc
+            f = f * s**2 / (1.0 + math.sqrt(2.0) * s + s**2)
         return np.asarray(f, dtype=complex)
 
     def combine(self, other: ChannelCorrection) -> ChannelCorrection:
         return ChannelCorrection(self.gain * other.gain, self.lags + other.lags,
-                                 self.time_offset + other.time_offset)
+                                 self.time_offset + other.time_offset,
+                                 self.highpass + other.highpass)
 
     def to_dict(self) -> dict[str, Any]:
         return {"gain": self.gain, "time_constants_s": list(self.lags),
-                "time_offset_s": self.time_offset}
+                "time_offset_s": self.time_offset,
+                "highpass_corner_rad_s": list(self.highpass)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> ChannelCorrection:
         return cls(float(d.get("gain", 1.0)),
                    tuple(float(x) for x in d.get("time_constants_s", ())),
-                   float(d.get("time_offset_s", 0.0)))
+                   float(d.get("time_offset_s", 0.0)),
+                   tuple(float(x) for x in d.get("highpass_corner_rad_s", ())))
 
 
 #: Channel name → correction (channels not listed are read as modelled).
@@ -849,6 +869,36 @@ def sensor_time_offset(sensor: str, channels: Sequence[str], *,
         {spec.name: 0.0})
 
 
+def sensor_highpass(sensor: str, channels: Sequence[str]) -> Candidate:
+    """A 2nd-order Butterworth high-pass of corner ω_c on one sensor's position and
+    velocity channels: the heave filter of an MRU, whose heave is integrated from
+    accelerations and must be high-passed against drift. Below ω_c its gain falls as
+    (ω/ω_c)² and its phase leads (π at ω → 0, π/2 at ω_c)."""
+    names = tuple(channels)
+    spec = ParameterSpec("corner_frequency_rad_s", *HIGHPASS_CORNER_BOUNDS,
+                         lower_is_absence=True,
+                         description="corner of the sensor's high-pass (2π / heave-filter "
+                         "period)")
+
+    def apply(state: ForwardState, v: Mapping[str, float]) -> ForwardState:
+        chain = dict(state.chain)
+        for n in names:
+            chain[n] = chain.get(n, ChannelCorrection()).combine(ChannelCorrection(
+                highpass=(float(v[spec.name]),)))
+        return replace(state, chain=chain)
+
+    def describe(v: Mapping[str, float]) -> dict[str, Any]:
+        return {"sensor": sensor, "channels": list(names),
+                "corner_period_s": 2 * math.pi / v[spec.name]}
+
+    return Candidate(
+        "sensor_highpass", sensor, (spec,),
+        f"{', '.join(names)} only: gain falling as (ω/ω_c)² and a phase lead growing to π "
+        "below ω_c; accelerations, rates and other sensors unchanged",
+        {"sensor": sensor, "channels": list(names)}, apply, describe,
+        {spec.name: 0.05}, {spec.name: spec.lower})
+
+
 def load_cell_transfer(channel: str) -> Candidate:
     """Load-pin transfer ``g/(1 + iωT)`` on the dynamic part of a tension channel."""
     gain = ParameterSpec("gain", *LOAD_CELL_GAIN_BOUNDS,
@@ -1080,6 +1130,12 @@ def candidate_effects(
                 if chans and len(chans) < len(names):
                     out.append(sensor_time_offset(sensor, chans, max_offset=float(
                         opts.get("max_time_offset_s", MAX_TIME_OFFSET))))
+    if "sensor_highpass" in wanted:
+        kinds = {c.name: c.kind for c in channels}
+        for sensor, chans in (opts.get("sensors") or sensor_groups(channels)).items():
+            filtered = tuple(c for c in chans if kinds.get(c) in HIGHPASSED_KINDS)
+            if filtered:
+                out.append(sensor_highpass(sensor, filtered))
     hook = [c for c in channels if c.kind == "tension"]
     if "load_cell_transfer" in wanted:
         for ch in hook:

@@ -144,7 +144,8 @@ class CalibrationReport:
     located_gaps : bands where the nominal model disagrees with the measurement.
     model_version : set by the service (stored calibrated model version).
     measurement_chain : corrections of the calibrated measurement chain
-        (``{channel: {"gain", "time_constants_s", "time_offset_s"}}``).
+        (``{channel: {"gain", "time_constants_s", "time_offset_s",
+        "highpass_corner_rad_s"}}``).
     spectra : before/after spectra per channel for plotting.
     analysis : band, bins, degrees of freedom, thresholds, timings.
     """
