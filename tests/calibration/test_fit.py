@@ -125,3 +125,37 @@ def test_channel_gaps_follow_the_comparison_metric() -> None:
     assert half["c"]["gap"] == pytest.approx(abs(np.log(4.0)), rel=1e-9)
     assert half["a"]["gap"] == pytest.approx(0.0, abs=1e-12)
     assert half["c"]["gap_expected"] > 0
+
+
+def test_default_band_stays_inside_the_model_data() -> None:
+    """A vessel RAO table ending at 0.9 rad/s, below the record's wave band (to 1.39 rad/s):
+    the default band stops where the data stop and the calibration still names the hidden
+    clock offset; a table that misses the wave band altogether is a field-named error."""
+    import dataclasses
+
+    from tests.calibration.scenarios import BY_NAME, build
+
+    from liftcast.core.calibration import CalibrationError, calibrate
+    from liftcast.core.calibration.fit import default_band
+    from liftcast.core.model import PrescribedMotion
+    from liftcast.core.rao import DisplacementRAO
+
+    record, model = build(BY_NAME["thesis_topsides_lag"])
+
+    def truncated(w_max: float, w_min: float = 0.0) -> StageModel:
+        bodies = []
+        for b in model.bodies:
+            if b.motion is not None and isinstance(b.motion.rao, DisplacementRAO):
+                r = b.motion.rao
+                keep = (r.omega <= w_max) & (r.omega >= w_min)
+                r = dataclasses.replace(r, omega=r.omega[keep], values=r.values[keep])
+                b = dataclasses.replace(b, motion=PrescribedMotion(r, b.motion.placement))
+            bodies.append(b)
+        return dataclasses.replace(model, bodies=tuple(bodies))
+
+    assert default_band(record)[1] > 1.3
+    result = calibrate(record, truncated(0.9))
+    assert result.report.analysis["band_rad_s"][1] == pytest.approx(0.89, abs=0.011)
+    assert result.report.named_effect == "sensor_time_offset"
+    with pytest.raises(CalibrationError, match="band_rad_s: the record's wave band"):
+        calibrate(record, truncated(3.0, w_min=2.0))

@@ -62,6 +62,7 @@ from liftcast.core.calibration.likelihood import (
     profile_nuisance,
 )
 from liftcast.core.calibration.report import CalibrationReport, CandidateReport, LocatedGap
+from liftcast.core.channel_model import model_frequency_range
 from liftcast.core.comparison import (
     ComparisonError,
     MeasuredSpectra,
@@ -727,13 +728,21 @@ class CalibrationResult:
     measured: MeasuredSpectra
 
 
-def default_band(record: LiftRecord, channels: Sequence[str] | None = None
-                 ) -> tuple[float, float]:
-    """[rad/s] the record's wave band capped at 90 % of the slowest channel's Nyquist."""
-    lo, hi = wave_band(record)
+def default_band(record: LiftRecord, channels: Sequence[str] | None = None, *,
+                 coverage: tuple[float, float] = (0.0, math.inf)) -> tuple[float, float]:
+    """[rad/s] the record's wave band capped at 90 % of the slowest channel's Nyquist and
+    at the frequencies the model's data cover (``coverage``, see
+    :func:`~liftcast.core.channel_model.model_frequency_range`)."""
+    w_lo, w_hi = wave_band(record)
     chans = [c for c in record.channels if channels is None or c.name in channels]
     nyq = min(math.pi * c.sample_rate for c in chans)
-    return lo, min(hi, 0.9 * nyq)
+    lo, hi = max(w_lo, coverage[0] * 1.0001), min(w_hi, 0.9 * nyq, coverage[1])
+    if not hi > lo:
+        raise CalibrationError(
+            f"band_rad_s: the record's wave band {w_lo:.4g}–{w_hi:.4g} rad/s is not covered "
+            f"by the model data ({coverage[0]:.4g}–{coverage[1]:.4g} rad/s) and the "
+            "channels' rates")
+    return lo, hi
 
 
 def calibrate(
@@ -765,7 +774,8 @@ def calibrate(
     cfg = settings or CalibrationSettings()
     hydro = dict(hydro or {})
     try:
-        band = cfg.band_rad_s or default_band(record, cfg.channels)
+        band = cfg.band_rad_s or default_band(
+            record, cfg.channels, coverage=model_frequency_range(model, hydro, motions))
         measured = measured_cross_spectra(record, channels=cfg.channels, band_rad_s=band,
                                           nperseg=cfg.nperseg, rate_hz=cfg.rate_hz)
         nc = len(measured.names)
