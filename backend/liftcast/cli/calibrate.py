@@ -151,8 +151,9 @@ def calibrate(
     as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
 ) -> None:
     """Diagnose the discrepancy between a record and its stage model: which effect
-    (connector damping or stiffness, body damping, sensor clock offset, load-cell
-    transfer, tugger restraint) explains it, or none, or that the data cannot decide."""
+    (connector damping or stiffness, body damping or lost roll/pitch restoring, sensor
+    clock offset or heave filter, load-cell transfer, tugger restraint) explains it, or
+    none, or that the data cannot decide."""
     from liftcast.core.calibration import EFFECT_NAMES, CalibrationSettings
     from liftcast.core.calibration import calibrate as run
     from liftcast.services.records import read_archive, specific_force_flags
