@@ -31,10 +31,12 @@ _SWAN_SUFFIXES = (".spec", ".spc", ".sp1", ".sp2", ".swn")
 
 def _is_octopus(path: Path) -> bool:
     """An Octopus file opens with "Forecast valid for …" (a forecast CSV with a header row)."""
-    from liftcast.io.text_lines import read_text
-
-    head = read_text(path).lstrip()[:40].lower()
-    return head.startswith("forecast valid for")
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(256)
+    except OSError:
+        return False  # the reader names the file
+    return head.decode("ascii", "replace").lstrip().lower().startswith("forecast valid for")
 
 
 def _read_forecast_file(path: Path) -> Any:

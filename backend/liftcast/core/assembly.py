@@ -395,7 +395,9 @@ def solve_statics(model: StageModel, *, max_iter: int = 50, tol: float = 1e-10) 
             x_sel = basis @ _solve_semidefinite(kr, basis.T @ f[sel], reach_len, max_defl)
             x_all = np.zeros(n_all)
             x_all[sel] = x_sel
-            old = dict(t_now)
+            # The axial pass converges on the tensions, the swing on the tensions its
+            # geometric stiffness was built from.
+            old = dict(t_now) if swing is None else geometric
             for c in springs:
                 t_now[c.name] = k_now[c.name] * float(geos[c.name].e @ ops[c.name] @ x_all)
             k_new = {c.name: c.axial_stiffness(geos[c.name].distance, t_now[c.name])
@@ -403,15 +405,10 @@ def solve_statics(model: StageModel, *, max_iter: int = 50, tol: float = 1e-10) 
             k_ok = all(math.isclose(k_new[k], k_now[k], rel_tol=tol) for k in k_now)
             k_now = k_new
             scale = max(weight, max((abs(t) for t in t_now.values()), default=0.0), 1.0)
-            if swing is None:
-                changed = max((abs(t_now[k] - old[k]) for k in t_now), default=0.0)
-                if k_ok or changed <= tol * scale:
-                    break
-            else:
-                changed = max((abs(t_now[k] - geometric[k]) for k in t_now), default=0.0)
-                geometric = dict(t_now)
-                if k_ok and changed <= tol * scale:
-                    break
+            converged = max((abs(t_now[k] - old[k]) for k in t_now), default=0.0) <= tol * scale
+            geometric = dict(t_now)
+            if (k_ok or converged) if swing is None else (k_ok and converged):
+                break
         else:
             LOG.warning("statics: did not converge in %d passes", max_iter)
         return x_sel, ksel, t_now, k_now, n
@@ -425,7 +422,8 @@ def solve_statics(model: StageModel, *, max_iter: int = 50, tol: float = 1e-10) 
     x_sel, ksel, t_axial, stiff, it = passes(None)
     load_scale = max(weight, max((abs(t) for t in t_axial.values()), default=0.0), 1.0)
     swung = None
-    if out_of_balance(x_sel, ksel) > STATICS_RTOL * load_scale:
+    axial_out = out_of_balance(x_sel, ksel)
+    if axial_out > STATICS_RTOL * load_scale:
         # A chain drawn off vertical (a block a few cm beside its sheave, lift points off
         # the block's plane) leaves its sway unbalanced with axial stiffness alone. With
         # the tensions' geometric stiffness it hangs as a pendulum and swings into
@@ -436,7 +434,7 @@ def solve_statics(model: StageModel, *, max_iter: int = 50, tol: float = 1e-10) 
         t_start = {c.name: t_axial[c.name] if t_axial[c.name] > 0.0
                    else weight * abs(float(geos[c.name].e[2])) for c in springs}
         swung = passes(t_start)
-        if out_of_balance(swung[0], swung[1]) >= out_of_balance(x_sel, ksel):
+        if out_of_balance(swung[0], swung[1]) >= axial_out:
             swung = None
     if swung is None:
         tensions = t_axial
